@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(fdtess VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the tessellator's inner loop is what users run.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(FDTESS_BUILD_TESTS "Build the test suite (needs GoogleTest and OpenSubdiv)" ON)
+option(FDTESS_BUILD_BENCH "Build the benchmarks in bench/" OFF)
+option(FDTESS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(FDTESS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Every dependency comes from Debian's packages (scripts/setup installs them).
+find_package(CGAL REQUIRED)          # Surface_mesh + polygon-soup repair (header-only use)
+find_package(Threads REQUIRED)
+find_package(draco REQUIRED)         # decoding KHR_draco_mesh_compression, encoding --draco
+find_package(nlohmann_json REQUIRED) # tinygltf's JSON back end, --json / --stats output
+find_package(CLI11 REQUIRED)         # the command line
+find_package(TBB REQUIRED)           # parallel tessellation pipeline
+
+configure_file(src/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/fdtess/version.h @ONLY)
+
+file(GLOB_RECURSE FDTESS_LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+add_library(fdtess_core STATIC ${FDTESS_LIB_SOURCES})
+target_include_directories(fdtess_core PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# Surface_mesh with Simple_cartesian<double> needs no GMP/MPFR: use CGAL's headers only.
+target_include_directories(fdtess_core SYSTEM PUBLIC ${CGAL_INCLUDE_DIRS})
+target_include_directories(fdtess_core SYSTEM PRIVATE ${draco_INCLUDE_DIRS})
+target_link_libraries(fdtess_core PUBLIC nlohmann_json::nlohmann_json TBB::tbb Threads::Threads
+                      PRIVATE draco::draco)
+
+file(GLOB FDTESS_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
+add_executable(fdtess ${FDTESS_CLI_SOURCES})
+target_link_libraries(fdtess PRIVATE fdtess_core CLI11::CLI11)
+
+install(TARGETS fdtess RUNTIME DESTINATION bin)
+install(FILES man/fdtess.1 DESTINATION share/man/man1 OPTIONAL)
+
+if(FDTESS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FDTESS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

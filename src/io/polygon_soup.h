@@ -1,0 +1,56 @@
+#pragma once
+// The readers' common output: a polygon soup, plain data, with where each item came from so
+// that later stages can name the place of a problem. See DESIGN.md's data flow.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fdtess {
+
+using Vec3d = std::array<double, 3>;
+using Vec2d = std::array<double, 2>;
+
+// OpenSubdiv's shape-format tags (`t name nint/nfloat/nstring ints floats strings`).
+struct CreaseTag {  // `t crease`: an edge between two vertices, with sharpness
+  std::uint32_t v0 = 0, v1 = 0;
+  float sharpness = 0;
+};
+struct CornerTag {  // `t corner`: a vertex with sharpness
+  std::uint32_t vertex = 0;
+  float sharpness = 0;
+};
+
+// Boundary interpolation as OpenSubdiv names it (Sdc::Options::VtxBoundaryInterpolation).
+enum class BoundaryMode { kEdgeOnly, kEdgeAndCorner };
+
+struct PolygonSoup {
+  std::string source;  // the file name as the user gave it ("-" for standard input)
+
+  std::vector<Vec3d> positions;
+  // Faces as vertex-index lists into `positions`, stored flat: face f has the corners
+  // face_vertices[face_offsets[f] .. face_offsets[f+1]). face_offsets has faces()+1 entries.
+  std::vector<std::uint32_t> face_vertices;
+  std::vector<std::uint32_t> face_offsets{0};
+
+  // Optional texture coordinates, per face corner: corner c uses uvs[corner_uv[c]].
+  // Empty when the input has none.
+  std::vector<Vec2d> uvs;
+  std::vector<std::uint32_t> corner_uv;
+
+  std::vector<CreaseTag> creases;
+  std::vector<CornerTag> corners;
+  std::vector<std::uint32_t> holes;  // `t hole`: face indices
+  std::optional<BoundaryMode> boundary_tag;  // `t interpolateboundary`, if the file says
+  std::optional<std::string> crease_method;  // `t creasemethod`, if the file says
+
+  // Where each face came from, for messages: a line number for OBJ, or "mesh M primitive P"
+  // for glTF. One entry per face.
+  std::vector<std::string> face_origin;
+  // The glTF node transforms are kept for a later stage, never applied silently here.
+  std::size_t faces() const { return face_offsets.size() - 1; }
+  std::size_t face_size(std::size_t f) const { return face_offsets[f + 1] - face_offsets[f]; }
+};
+
+}  // namespace fdtess

@@ -1,0 +1,18 @@
+find_package(GTest REQUIRED)
+
+# Debian's OpenSubdiv CMake config names a static libosdCPU.a that the package does not ship,
+# so find_package(OpenSubdiv) fails: find the headers and the shared library directly.
+find_path(OSD_INCLUDE_DIR opensubdiv/far/topologyRefiner.h REQUIRED)
+find_library(OSD_CPU_LIBRARY NAMES osdCPU REQUIRED)
+
+file(GLOB FDTESS_TEST_SOURCES CONFIGURE_DEPENDS *.cpp)
+add_executable(fdtess_tests ${FDTESS_TEST_SOURCES})
+target_include_directories(fdtess_tests SYSTEM PRIVATE ${OSD_INCLUDE_DIR})
+target_link_libraries(fdtess_tests PRIVATE fdtess_core ${OSD_CPU_LIBRARY} GTest::gtest GTest::gtest_main)
+target_compile_definitions(fdtess_tests PRIVATE
+  FDTESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FDTESS_BINARY="$<TARGET_FILE:fdtess>")
+add_dependencies(fdtess_tests fdtess)
+
+include(GoogleTest)
+gtest_discover_tests(fdtess_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
