@@ -1,0 +1,137 @@
+#include "subd/local_mesh.h"
+
+#include <algorithm>
+#include <cstdint>
+
+namespace fdtess {
+
+void LocalMesh::clear() {
+  points.clear();
+  quads.clear();
+  boundary.clear();
+  across.clear();
+}
+
+int LocalMesh::add_point(const Vec3r& p) {
+  points.push_back(p);
+  return static_cast<int>(points.size()) - 1;
+}
+
+void LocalMesh::add_quad(const std::array<int, 4>& corners, const std::array<bool, 4>& on_boundary) {
+  quads.push_back(corners);
+  boundary.push_back(on_boundary);
+}
+
+void LocalMesh::link() {
+  // Sort the directed edges by their undirected key, then pair each edge with its twin. A
+  // local mesh has O(valence) quads, so sorting beats hashing here.
+  struct DirectedEdge {
+    std::uint64_t key;
+    int slot;  // 4*quad + k
+  };
+  std::vector<DirectedEdge> edges;
+  edges.reserve(quads.size() * 4);
+  for (int q = 0; q < static_cast<int>(quads.size()); ++q) {
+    for (int k = 0; k < 4; ++k) {
+      const auto a = static_cast<std::uint32_t>(quads[q][k]);
+      const auto b = static_cast<std::uint32_t>(quads[q][(k + 1) & 3]);
+      const std::uint64_t key = (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
+      edges.push_back({key, 4 * q + k});
+    }
+  }
+  std::sort(edges.begin(), edges.end(), [](const DirectedEdge& x, const DirectedEdge& y) {
+    return x.key < y.key || (x.key == y.key && x.slot < y.slot);
+  });
+  across.assign(quads.size(), {-1, -1, -1, -1});
+  for (std::size_t i = 0; i + 1 < edges.size(); ++i) {
+    if (edges[i].key != edges[i + 1].key) continue;
+    across[edges[i].slot >> 2][edges[i].slot & 3] = edges[i + 1].slot;
+    across[edges[i + 1].slot >> 2][edges[i + 1].slot & 3] = edges[i].slot;
+    ++i;
+  }
+}
+
+int VertexRing::slot_of_face(int quad) const {
+  auto it = std::find(faces.begin(), faces.end(), quad);
+  return it == faces.end() ? -1 : static_cast<int>(it - faces.begin());
+}
+
+namespace {
+
+// Steps clockwise around the vertex at corner k of quad q: to the quad across its out-edge k.
+// Returns false at the surface boundary or at a cut-off edge (`cut` tells which).
+bool step_clockwise(const LocalMesh& m, int& q, int& k, bool& cut) {
+  const int twin = m.across[q][k];
+  if (twin < 0) {
+    cut = !m.boundary[q][k];
+    return false;
+  }
+  q = twin >> 2;
+  k = ((twin & 3) + 1) & 3;
+  return true;
+}
+
+// Steps counter-clockwise: to the quad across the in-edge (k-1) of quad q.
+bool step_counter_clockwise(const LocalMesh& m, int& q, int& k, bool& cut) {
+  const int in_edge = (k + 3) & 3;
+  const int twin = m.across[q][in_edge];
+  if (twin < 0) {
+    cut = !m.boundary[q][in_edge];
+    return false;
+  }
+  q = twin >> 2;
+  k = twin & 3;
+  return true;
+}
+
+}  // namespace
+
+bool collect_ring(const LocalMesh& m, int quad, int corner, VertexRing& ring) {
+  ring.vertex = m.quads[quad][corner];
+  ring.edges.clear();
+  ring.diagonals.clear();
+  ring.faces.clear();
+  ring.corner.clear();
+
+  // Find the first face counter-clockwise: the start face itself for an interior vertex, the
+  // face behind the leading boundary edge otherwise.
+  int q = quad, k = corner;
+  bool cut = false;
+  ring.boundary = false;
+  for (int steps = 0;; ++steps) {
+    if (steps > kMaxValence) return false;
+    int nq = q, nk = k;
+    if (!step_clockwise(m, nq, nk, cut)) {
+      if (cut) return false;
+      ring.boundary = true;
+      break;
+    }
+    q = nq;
+    k = nk;
+    if (q == quad && k == corner) break;  // came round: interior vertex
+  }
+
+  const int first_q = q, first_k = k;
+  for (;;) {
+    if (ring.face_count() >= kMaxValence) return false;
+    const auto& f = m.quads[q];
+    ring.edges.push_back(f[(k + 1) & 3]);
+    ring.diagonals.push_back(f[(k + 2) & 3]);
+    ring.faces.push_back(q);
+    ring.corner.push_back(k);
+    const int last_neighbour = f[(k + 3) & 3];
+    if (!step_counter_clockwise(m, q, k, cut)) {
+      if (cut || !ring.boundary) return false;
+      ring.edges.push_back(last_neighbour);  // the trailing boundary edge
+      return true;
+    }
+    if (q == first_q && k == first_k) return !ring.boundary;
+  }
+}
+
+bool is_regular_corner(const VertexRing& ring, BoundaryMode mode) {
+  if (!ring.boundary) return ring.face_count() == 4;
+  return ring.face_count() == 2 || is_sharp_corner(ring, mode);
+}
+
+}  // namespace fdtess

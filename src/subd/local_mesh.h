@@ -1,0 +1,62 @@
+#pragma once
+// A small quad mesh around one face: the faces incident to the face's four corners. The
+// recursive splitter refines it locally (split.h), the regular-patch gatherer reads the 16
+// B-spline control points from it (regular_patch.h), and the limit masks read the rings of its
+// corners (limit_masks.h). Its size is O(valence), whatever the depth.
+#include <array>
+#include <vector>
+
+#include "io/polygon_soup.h"
+#include "util/vec3.h"
+
+namespace fdtess {
+
+// Catmull-Clark valence limit. The masks work for any valence; the limit keeps a hostile mesh
+// (one vertex shared by a million faces) from making the per-face working set unbounded.
+inline constexpr int kMaxValence = 1024;
+
+struct LocalMesh {
+  std::vector<Vec3r> points;
+  std::vector<std::array<int, 4>> quads;  // counter-clockwise seen from outside
+  // boundary[q][k]: edge k of quad q (corner k -> corner k+1) lies on the surface boundary.
+  // An edge with no quad across it that is NOT marked is merely cut off from this local mesh.
+  std::vector<std::array<bool, 4>> boundary;
+  // across[q][k] = 4*q' + k' when edge k' of quad q' is the same edge; -1 when there is none.
+  std::vector<std::array<int, 4>> across;
+
+  void clear();
+  int add_point(const Vec3r& p);
+  void add_quad(const std::array<int, 4>& corners, const std::array<bool, 4>& on_boundary);
+  // Fills `across` from the quads; call after the last add_quad.
+  void link();
+};
+
+// The counter-clockwise ring of faces and neighbours around one vertex of a LocalMesh.
+// Interior: faces() == edges.size(); face i lies between edges[i] and edges[i+1 mod n].
+// Boundary: edges.size() == faces() + 1, edges[0] the leading and edges.back() the trailing
+// boundary neighbour, face i between edges[i] and edges[i+1].
+struct VertexRing {
+  int vertex = -1;
+  bool boundary = false;
+  std::vector<int> edges;      // neighbour vertices along the incident edges
+  std::vector<int> diagonals;  // the corner of each incident quad opposite the vertex
+  std::vector<int> faces;      // quad index of each incident face
+  std::vector<int> corner;     // the vertex's corner index within each incident face
+  int face_count() const { return static_cast<int>(faces.size()); }
+  int slot_of_face(int quad) const;  // position of `quad` in `faces`, or -1
+};
+
+// Collects the ring of corner `corner` of quad `quad`. Returns false when the ring is not
+// complete in this local mesh (it runs into a cut-off edge) or exceeds kMaxValence.
+bool collect_ring(const LocalMesh& mesh, int quad, int corner, VertexRing& ring);
+
+// A corner is regular when the bicubic B-spline rules hold around it: interior with 4 faces,
+// boundary with 2 faces, or a boundary corner with 1 face when corners are sharp.
+bool is_regular_corner(const VertexRing& ring, BoundaryMode mode);
+
+// A boundary vertex with a single face is an infinitely sharp corner under edge-and-corner.
+inline bool is_sharp_corner(const VertexRing& ring, BoundaryMode mode) {
+  return ring.boundary && ring.face_count() == 1 && mode == BoundaryMode::kEdgeAndCorner;
+}
+
+}  // namespace fdtess

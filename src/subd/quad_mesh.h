@@ -1,0 +1,33 @@
+#pragma once
+// The all-quad mesh that the tessellator walks: the control mesh itself when every face is a
+// quad, otherwise the control mesh after one global Catmull-Clark step (which counts as one
+// level of the requested depth, as in OpenSubdiv's uniform refinement).
+#include <cstdint>
+#include <vector>
+
+#include "mesh/control_mesh.h"
+#include "util/vec3.h"
+
+namespace fdtess {
+
+struct QuadMesh {
+  SurfaceMesh mesh;  // every face a quad
+  // Per face: the halfedge leaving the face's corner 0, so that lattice coordinates (i, j) of a
+  // face are well defined: i runs from corner 0 to corner 1, j from corner 0 to corner 3.
+  std::vector<HalfedgeIndex> first_halfedge;
+  // Per face: the control-mesh face it lies in, and which child of it it is: child k starts at
+  // the control face's corner k and runs over the midpoint of edge k to the face centre
+  // (OpenSubdiv's child face order). Without refinement, base_face[f] = f and sub_face = 0.
+  std::vector<std::uint32_t> base_face;
+  std::vector<std::uint32_t> sub_face;
+  bool refined = false;
+};
+
+// True when every face of the control mesh is a quad.
+bool all_quads(const ControlMesh& control);
+
+// Builds the quad mesh: a copy of the control mesh's topology, or one Catmull-Clark step of it
+// (smooth boundaries; under edge-and-corner, boundary vertices with one face stay put).
+QuadMesh make_quad_mesh(const ControlMesh& control, BoundaryMode mode);
+
+}  // namespace fdtess

@@ -1,0 +1,20 @@
+#pragma once
+// The 16 control points of a regular face as a uniform bicubic B-spline patch (the paper's
+// regular case). Boundary faces get phantom points by linear extrapolation (p = 2 b - i), the
+// B-spline boundary rule that makes the boundary curve interpolate like OpenSubdiv's smooth
+// boundary (an infinitely sharp crease) and, applied twice, a sharp corner.
+#include <array>
+
+#include "subd/local_mesh.h"
+
+namespace fdtess {
+
+// grid[4*b + a] is P[a][b]: a runs along the face's u (corner 0 -> 1), b along v (0 -> 3);
+// the face itself is the cell P[1][1] .. P[2][2], corner k at P[1][1], P[2][1], P[2][2], P[1][2].
+using ControlGrid = std::array<Vec3r, 16>;
+
+// Fills `grid` and returns true when all four corners of `quad` are regular and their rings
+// fit one 4x4 grid; returns false (grid unspecified) otherwise.
+bool gather_regular_patch(const LocalMesh& mesh, int quad, BoundaryMode mode, ControlGrid& grid);
+
+}  // namespace fdtess

@@ -1,0 +1,114 @@
+#include "subd/split.h"
+
+#include <algorithm>
+
+namespace fdtess {
+namespace {
+
+bool is_corner(const std::array<int, 4>& corners, int v) {
+  return std::find(corners.begin(), corners.end(), v) != corners.end();
+}
+
+Vec3r face_point(const LocalMesh& m, int q) {
+  const auto& f = m.quads[q];
+  return 0.25 * (m.points[f[0]] + m.points[f[1]] + m.points[f[2]] + m.points[f[3]]);
+}
+
+// Catmull-Clark vertex point: smooth rule inside, B-spline curve rule on the boundary,
+// unchanged at a sharp corner.
+Vec3r vertex_point(const LocalMesh& m, const VertexRing& r, BoundaryMode mode) {
+  const Vec3r v = m.points[r.vertex];
+  if (is_sharp_corner(r, mode)) return v;
+  if (r.boundary) {
+    return 0.125 * (m.points[r.edges.front()] + m.points[r.edges.back()]) + 0.75 * v;
+  }
+  const double n = r.face_count();
+  Vec3r sum{};
+  for (int i = 0; i < r.face_count(); ++i) sum = sum + m.points[r.edges[i]] + face_point(m, r.faces[i]);
+  return ((n - 2.0) / n) * v + (1.0 / (n * n)) * sum;
+}
+
+struct Refiner {
+  const LocalMesh& parent;
+  LocalMesh& child;
+  std::vector<int> edge_point;  // per directed parent edge slot 4*q+k, child point index
+
+  // The child point on edge k of quad q, computed once per undirected edge.
+  int edge_child(int q, int k, const std::vector<int>& face_child) {
+    int& slot = edge_point[4 * q + k];
+    if (slot >= 0) return slot;
+    const auto& f = parent.quads[q];
+    const Vec3r mid = 0.5 * (parent.points[f[k]] + parent.points[f[(k + 1) & 3]]);
+    const int twin = parent.across[q][k];
+    Vec3r p = mid;
+    if (twin >= 0) {
+      p = 0.5 * mid + 0.25 * (child.points[face_child[q]] + child.points[face_child[twin >> 2]]);
+      edge_point[twin] = static_cast<int>(child.points.size());
+    }
+    slot = child.add_point(p);
+    return slot;
+  }
+};
+
+}  // namespace
+
+bool split_face(const LocalMesh& parent, int quad, BoundaryMode mode, LocalMesh& child,
+                std::array<int, 4>& child_quad) {
+  const auto corners = parent.quads[quad];
+  child.clear();
+
+  std::array<int, 4> vertex_child{};
+  VertexRing ring;
+  for (int k = 0; k < 4; ++k) {
+    if (!collect_ring(parent, quad, k, ring)) return false;
+    vertex_child[k] = child.add_point(vertex_point(parent, ring, mode));
+  }
+  const int nq = static_cast<int>(parent.quads.size());
+  std::vector<int> face_child(nq);
+  for (int q = 0; q < nq; ++q) face_child[q] = child.add_point(face_point(parent, q));
+
+  Refiner refiner{parent, child, std::vector<int>(4 * nq, -1)};
+  for (int q = 0; q < nq; ++q) {
+    const auto& f = parent.quads[q];
+    for (int j = 0; j < 4; ++j) {
+      if (!is_corner(corners, f[j])) continue;
+      const int jp = (j + 3) & 3;
+      // An edge at a corner always has both its faces here, unless it is a boundary edge.
+      if (parent.across[q][j] < 0 && !parent.boundary[q][j]) return false;
+      if (parent.across[q][jp] < 0 && !parent.boundary[q][jp]) return false;
+      const int corner_index = static_cast<int>(std::find(corners.begin(), corners.end(), f[j]) - corners.begin());
+      const int e_out = refiner.edge_child(q, j, face_child);
+      const int e_in = refiner.edge_child(q, jp, face_child);
+      child.add_quad({vertex_child[corner_index], e_out, face_child[q], e_in},
+                     {parent.boundary[q][j], false, false, parent.boundary[q][jp]});
+      if (q == quad) child_quad[j] = static_cast<int>(child.quads.size()) - 1;
+    }
+  }
+  child.link();
+  return true;
+}
+
+int extract_neighbourhood(const LocalMesh& src, int quad, LocalMesh& dst) {
+  const auto corners = src.quads[quad];
+  dst.clear();
+  std::vector<int> remap(src.points.size(), -1);
+  int result = -1;
+  for (int q = 0; q < static_cast<int>(src.quads.size()); ++q) {
+    const auto& f = src.quads[q];
+    const bool touches = is_corner(corners, f[0]) || is_corner(corners, f[1]) ||
+                         is_corner(corners, f[2]) || is_corner(corners, f[3]);
+    if (!touches) continue;
+    std::array<int, 4> g{};
+    for (int j = 0; j < 4; ++j) {
+      int& r = remap[f[j]];
+      if (r < 0) r = dst.add_point(src.points[f[j]]);
+      g[j] = r;
+    }
+    if (q == quad) result = static_cast<int>(dst.quads.size());
+    dst.add_quad(g, src.boundary[q]);
+  }
+  dst.link();
+  return result;
+}
+
+}  // namespace fdtess

@@ -1,0 +1,131 @@
+#pragma once
+// Turns a FacePlan into the face's lattice rows, in row-major order, by forward differencing:
+// each sub-patch keeps the forward differences of its 4 columns (the paper's outer loop) and
+// starts a row from the 4 column points whenever the row crosses it (the inner loop). All the
+// sub-patches that a row crosses advance together, so a face of any depth comes out row by
+// row with O(number of sub-patches) state: 3 per level of the split, never the lattice.
+//
+// Templated on the scalar (see forward_difference.h); `Out` receives every sample once:
+//   out.sample(i, j, position, du, dv)   (du, dv: tangents; zero when derivatives are off)
+//   out.point(i, j, const LimitSample&)  (a lattice point evaluated by limit masks)
+//   out.end_row(j)
+#include <algorithm>
+#include <stdexcept>
+#include <vector>
+
+#include "tess/face_plan.h"
+#include "tess/forward_difference.h"
+
+namespace fdtess {
+
+template <class T>
+class FaceEmitter {
+ public:
+  explicit FaceEmitter(bool derivatives) : derivatives_(derivatives) { states_.reserve(64); }
+
+  template <class Out>
+  void emit(const FacePlan& plan, Out& out);
+
+ private:
+  struct PatchState {
+    const PlacedPatch* patch;
+    T h;
+    CubicFd<T> column[4];       // C_a(v) = sum_b B_b(v) P[a][b]
+    QuadraticFd<T> slope[4];    // C_a'(v)
+  };
+
+  void start_columns(PatchState& s) const;
+  void step_columns(PatchState& s) const;
+  template <class Out>
+  void emit_row(const PatchState& s, int j, int first_i, Out& out) const;
+
+  bool derivatives_;
+  std::vector<PatchState> states_;
+};
+
+template <class T>
+void FaceEmitter<T>::start_columns(PatchState& s) const {
+  for (int a = 0; a < 4; ++a) {
+    Vec3<T> p[4];
+    for (int b = 0; b < 4; ++b) {
+      const Vec3r& q = s.patch->grid[4 * b + a];
+      p[b] = {T(q.x), T(q.y), T(q.z)};
+    }
+    const auto c = bspline_coefficients(p);
+    s.column[a] = cubic_start(c, s.h);
+    if (derivatives_) s.slope[a] = derivative_start(c, s.h);
+  }
+}
+
+template <class T>
+void FaceEmitter<T>::step_columns(PatchState& s) const {
+  for (int a = 0; a < 4; ++a) {
+    s.column[a].step();
+    if (derivatives_) s.slope[a].step();
+  }
+}
+
+template <class T>
+template <class Out>
+void FaceEmitter<T>::emit_row(const PatchState& s, int j, int first_i, Out& out) const {
+  Vec3<T> q[4], r[4];
+  for (int a = 0; a < 4; ++a) q[a] = s.column[a].f;
+  const auto cq = bspline_coefficients(q);
+  CubicFd<T> pos = cubic_start(cq, s.h);
+  QuadraticFd<T> du{};
+  CubicFd<T> dv{};
+  if (derivatives_) {
+    for (int a = 0; a < 4; ++a) r[a] = s.slope[a].f;
+    du = derivative_start(cq, s.h);
+    dv = cubic_start(bspline_coefficients(r), s.h);
+  }
+  const int i0 = s.patch->i0, n = s.patch->size;
+  for (int i = 0;; ++i) {
+    if (i0 + i >= first_i) out.sample(i0 + i, j, pos.f, du.f, dv.f);
+    if (i == n) break;
+    pos.step();
+    if (derivatives_) {
+      du.step();
+      dv.step();
+    }
+  }
+}
+
+template <class T>
+template <class Out>
+void FaceEmitter<T>::emit(const FacePlan& plan, Out& out) {
+  states_.clear();
+  for (const auto& p : plan.patches) states_.push_back({&p, T(1.0 / p.size), {}, {}});
+  std::sort(states_.begin(), states_.end(), [](const PatchState& x, const PatchState& y) {
+    return x.patch->i0 < y.patch->i0 || (x.patch->i0 == y.patch->i0 && x.patch->j0 < y.patch->j0);
+  });
+  std::size_t point = 0;
+  const auto& points = plan.points;
+  // Fills lattice positions [cursor, end) of row j from the limit-mask points.
+  auto fill_points = [&](int j, int& cursor, int end) {
+    for (; cursor < end; ++cursor) {
+      while (point < points.size() && (points[point].j < j || (points[point].j == j && points[point].i < cursor))) ++point;
+      if (point == points.size() || points[point].j != j || points[point].i != cursor)
+        throw std::logic_error("face plan leaves a lattice point uncovered");
+      out.point(cursor, j, points[point].sample);
+    }
+  };
+  for (int j = 0; j <= plan.size; ++j) {
+    int cursor = 0;
+    for (auto& s : states_) {
+      const PlacedPatch& p = *s.patch;
+      if (j < p.j0 || j > p.j0 + p.size) continue;
+      if (j == p.j0) start_columns(s);
+      if (p.i0 + p.size >= cursor) {
+        fill_points(j, cursor, p.i0);
+        emit_row(s, j, cursor, out);
+        cursor = p.i0 + p.size + 1;
+      }
+      if (j < p.j0 + p.size) step_columns(s);
+    }
+    fill_points(j, cursor, plan.size + 1);
+    out.end_row(j);
+  }
+}
+
+}  // namespace fdtess

@@ -1,0 +1,78 @@
+#pragma once
+// How one face of the all-quad mesh is evaluated: a set of regular bicubic sub-patches, each
+// placed on a square of the face's (2^r + 1)^2 sample lattice, plus single lattice points that
+// are evaluated by limit masks (the extraordinary corners). Together they cover every lattice
+// point; the emitter (face_emitter.h) turns them into rows.
+//
+// A regular face is one sub-patch covering the whole lattice. An irregular face is split
+// locally (split.h): children that are regular become sub-patches at depth r-1, the others are
+// split again, down to depth r, where the last small quad's corners take their exact limit
+// (the paper's recursion, with the extraordinary corner put on the limit surface).
+#include <deque>
+#include <vector>
+
+#include "subd/limit_masks.h"
+#include "subd/regular_patch.h"
+
+namespace fdtess {
+
+// Deepest level we tessellate to. 2^12 = 4096 quads per side per face: a single face then has
+// 16.8M quads; beyond that the output of any real mesh exceeds what a glTF file can hold.
+inline constexpr int kMaxDepth = 12;
+
+struct PlacedPatch {
+  int i0 = 0, j0 = 0;  // lattice position of the sub-patch's corner 0 (face orientation)
+  int size = 1;        // quads per side
+  ControlGrid grid;    // control points, re-indexed so that its u and v run along the face's
+};
+
+struct PlacedPoint {
+  int i = 0, j = 0;
+  LimitSample sample;
+};
+
+struct FacePlan {
+  int size = 1;  // quads per side of the face lattice: 2^depth
+  std::vector<PlacedPatch> patches;
+  std::vector<PlacedPoint> points;  // sorted by (j, i) once planned
+  bool regular() const { return patches.size() == 1 && patches[0].size == size; }
+};
+
+// Plans faces one after another, reusing its buffers: no allocation grows with the depth.
+class FacePlanner {
+ public:
+  explicit FacePlanner(BoundaryMode mode);
+
+  // Plans face `quad` of `neighbourhood` (which must hold the complete rings of its corners)
+  // at `depth` in 0..kMaxDepth. Returns false if the local refinement failed (a ring was
+  // incomplete), which means the neighbourhood was gathered wrongly.
+  bool plan(const LocalMesh& neighbourhood, int quad, int depth, FacePlan& out);
+
+ private:
+  struct Frame {
+    int oi = 0, oj = 0;  // face lattice position of the frame's local (0, 0)
+    int turns = 0;       // quarter turns from the frame's axes to the face's
+    int size = 1;
+  };
+  struct Work {
+    int mesh;  // index into pool_, or -1 for the caller's neighbourhood
+    int quad;
+    Frame frame;
+    int depth;
+  };
+
+  bool split_once(const LocalMesh& mesh, const Work& item, FacePlan& out);
+  void add_patch(const Frame& frame, const ControlGrid& grid, FacePlan& out) const;
+  void add_corner_points(const LocalMesh& mesh, int quad, const Frame& frame, FacePlan& out);
+  int acquire();
+  void release(int mesh);
+
+  BoundaryMode mode_;
+  std::deque<LocalMesh> pool_;  // a deque: references stay valid while it grows
+  std::vector<int> free_;
+  std::vector<Work> stack_;
+  VertexRing ring_;
+  const LocalMesh* input_ = nullptr;
+};
+
+}  // namespace fdtess

@@ -1,0 +1,33 @@
+#pragma once
+// Where the tessellator's samples go, as they are produced. The tessellator knows nothing of
+// output formats and a sink nothing of how samples were computed (STYLE.md habit 3).
+#include <cstdint>
+
+#include "util/vec3.h"
+
+namespace fdtess {
+
+// A run of consecutive samples of one lattice row of one face of the quad mesh: lattice points
+// (first .. first+count-1, row). A face's lattice has (size+1)^2 points, i along the face's
+// edge from corner 0 to corner 1, j from corner 0 to corner 3. Samples on the face's border are
+// included; which face writes a shared sample is the writer's choice.
+struct SampleSpan {
+  std::uint32_t face = 0;
+  int row = 0;
+  int first = 0;
+  int count = 0;
+  const Vec3r* positions = nullptr;
+  const Vec3r* normals = nullptr;  // unit; null when normals were not requested
+};
+
+class SampleSink {
+ public:
+  virtual ~SampleSink() = default;
+  // Called once per face before its rows; size = quads per side of the face lattice.
+  virtual void begin_face(std::uint32_t /*face*/, int /*size*/) {}
+  // Rows come in order j = 0..size; within a row, spans come in increasing i and cover it.
+  virtual void samples(const SampleSpan& span) = 0;
+  virtual void end_face(std::uint32_t /*face*/) {}
+};
+
+}  // namespace fdtess

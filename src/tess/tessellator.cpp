@@ -1,0 +1,98 @@
+#include "tess/tessellator.h"
+
+#include <string>
+
+#include "tess/face_emitter.h"
+#include "tess/gather.h"
+#include "util/error.h"
+
+namespace fdtess {
+namespace {
+
+// Samples are handed to the sink in runs of at most this many: a fixed buffer, so the
+// tessellator's memory does not grow with the row length 2^depth + 1.
+constexpr int kSpanCapacity = 256;
+
+// Collects the emitter's samples into fixed-size spans for the sink.
+class SpanBuffer {
+ public:
+  SpanBuffer(SampleSink& sink, bool normals) : sink_(sink), normals_(normals) {}
+
+  void begin(std::uint32_t face) { face_ = face; }
+  void sample(int i, int j, const Vec3r& p, const Vec3r& du, const Vec3r& dv) {
+    push(i, j, p, normals_ ? normalized(cross(du, dv)) : Vec3r{});
+  }
+  void point(int i, int j, const LimitSample& s) { push(i, j, s.position, s.normal); }
+  void end_row(int) { flush(); }
+
+ private:
+  void push(int i, int j, const Vec3r& p, const Vec3r& n) {
+    if (count_ == kSpanCapacity) flush();
+    if (count_ == 0) {
+      first_ = i;
+      row_ = j;
+    }
+    positions_[count_] = p;
+    normals_buf_[count_] = n;
+    ++count_;
+  }
+  void flush() {
+    if (count_ == 0) return;
+    sink_.samples({face_, row_, first_, count_, positions_, normals_ ? normals_buf_ : nullptr});
+    count_ = 0;
+  }
+
+  SampleSink& sink_;
+  bool normals_;
+  std::uint32_t face_ = 0;
+  int row_ = 0, first_ = 0, count_ = 0;
+  Vec3r positions_[kSpanCapacity];
+  Vec3r normals_buf_[kSpanCapacity];
+};
+
+}  // namespace
+
+Tessellator::Tessellator(const ControlMesh& control, const TessellationOptions& options)
+    : options_(options) {
+  const bool quads = all_quads(control);
+  if (options.depth < 0 || options.depth > kMaxDepth)
+    throw UsageError("depth " + std::to_string(options.depth) + " is out of range 0.." + std::to_string(kMaxDepth));
+  if (!quads && options.depth < 1)
+    throw UsageError("depth 0 needs an all-quad mesh: this mesh has non-quad faces, which take one subdivision level");
+  quads_ = make_quad_mesh(control, options.boundary);
+  face_depth_ = quads ? options.depth : options.depth - 1;
+}
+
+void Tessellator::run(SampleSink& sink, std::size_t first, std::size_t last) const {
+  LocalMesh neighbourhood;
+  FacePlanner planner(options_.boundary);
+  FacePlan plan;
+  FaceEmitter<double> emitter(options_.normals);
+  auto buffer = std::make_unique<SpanBuffer>(sink, options_.normals);
+  for (std::size_t f = first; f < last; ++f) {
+    const FaceIndex face(static_cast<std::uint32_t>(f));
+    const int quad = gather_neighbourhood(quads_, face, neighbourhood);
+    if (!planner.plan(neighbourhood, quad, face_depth_, plan))
+      throw std::logic_error("face " + std::to_string(f) + ": incomplete neighbourhood");
+    sink.begin_face(static_cast<std::uint32_t>(f), plan.size);
+    buffer->begin(static_cast<std::uint32_t>(f));
+    emitter.emit(plan, *buffer);
+    sink.end_face(static_cast<std::uint32_t>(f));
+  }
+}
+
+Tessellator::PatchCounts Tessellator::patch_counts() const {
+  PatchCounts counts;
+  LocalMesh neighbourhood;
+  ControlGrid grid;
+  for (std::size_t f = 0; f < faces(); ++f) {
+    const int quad = gather_neighbourhood(quads_, FaceIndex(static_cast<std::uint32_t>(f)), neighbourhood);
+    if (gather_regular_patch(neighbourhood, quad, options_.boundary, grid))
+      ++counts.regular;
+    else
+      ++counts.irregular;
+  }
+  return counts;
+}
+
+}  // namespace fdtess

@@ -1,0 +1,46 @@
+#pragma once
+// The tessellator: evaluates the Catmull-Clark limit surface of a control mesh on a uniform
+// lattice of 2^depth x 2^depth quads per face, by forward differencing of regular patches and
+// local splitting of irregular ones (docs/ALGORITHM.md), streaming samples to a SampleSink.
+// Memory: the quad mesh (O(input)) plus O(max valence) per run; nothing grows with the depth.
+#include <cstddef>
+#include <memory>
+
+#include "subd/quad_mesh.h"
+#include "tess/sample_sink.h"
+
+namespace fdtess {
+
+struct TessellationOptions {
+  int depth = 3;  // 0..kMaxDepth; at least 1 for a mesh with non-quad faces
+  BoundaryMode boundary = BoundaryMode::kEdgeAndCorner;
+  bool normals = true;
+};
+
+class Tessellator {
+ public:
+  // Throws UsageError when the depth is out of range for this mesh.
+  Tessellator(const ControlMesh& control, const TessellationOptions& options);
+
+  const QuadMesh& quad_mesh() const { return quads_; }
+  // Quads per side of each face of quad_mesh().
+  int lattice_size() const { return 1 << face_depth_; }
+  std::size_t faces() const { return quads_.mesh.num_faces(); }
+
+  // Tessellates faces [first, last) of the quad mesh into `sink`, in face order.
+  void run(SampleSink& sink, std::size_t first, std::size_t last) const;
+  void run(SampleSink& sink) const { run(sink, 0, faces()); }
+
+  // Counts of regular and irregular faces of the quad mesh (irregular ones are split).
+  struct PatchCounts {
+    std::size_t regular = 0, irregular = 0;
+  };
+  PatchCounts patch_counts() const;
+
+ private:
+  QuadMesh quads_;
+  TessellationOptions options_;
+  int face_depth_;
+};
+
+}  // namespace fdtess

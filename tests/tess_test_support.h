@@ -1,0 +1,66 @@
+#pragma once
+// Shared helpers of the tessellator tests: load a bundled mesh, collect a tessellation.
+#include <map>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "io/obj_reader.h"
+#include "mesh/control_mesh.h"
+#include "tess/tessellator.h"
+
+namespace fdtess::testing {
+
+inline std::string source_path(const std::string& relative) {
+  return std::string(FDTESS_SOURCE_DIR) + "/" + relative;
+}
+
+inline ControlMesh load_mesh(const std::string& relative) {
+  return build_control_mesh(read_obj_file(source_path(relative)));
+}
+
+struct CollectedSample {
+  Vec3r position, normal;
+};
+
+// Keeps every sample, keyed by (face, i, j), and checks the sink contract on the way.
+class CollectingSink : public SampleSink {
+ public:
+  void begin_face(std::uint32_t face, int size) override {
+    face_ = face;
+    size_ = size;
+    next_row_ = 0;
+    next_i_ = 0;
+  }
+  void samples(const SampleSpan& s) override {
+    if (s.face != face_) order_errors++;
+    if (s.row != next_row_) {
+      if (s.row == next_row_ + 1 && next_i_ == size_ + 1) {
+        ++next_row_;
+        next_i_ = 0;
+      } else {
+        order_errors++;
+      }
+    }
+    if (s.first != next_i_) order_errors++;
+    next_i_ = s.first + s.count;
+    next_row_ = s.row;
+    for (int k = 0; k < s.count; ++k) {
+      CollectedSample c{s.positions[k], s.normals ? s.normals[k] : Vec3r{}};
+      samples_[{s.face, s.first + k, s.row}] = c;
+    }
+  }
+  void end_face(std::uint32_t) override {
+    if (next_row_ != size_ || next_i_ != size_ + 1) order_errors++;
+  }
+
+  const std::map<std::tuple<std::uint32_t, int, int>, CollectedSample>& all() const { return samples_; }
+  int order_errors = 0;
+
+ private:
+  std::uint32_t face_ = 0;
+  int size_ = 0, next_row_ = 0, next_i_ = 0;
+  std::map<std::tuple<std::uint32_t, int, int>, CollectedSample> samples_;
+};
+
+}  // namespace fdtess::testing
