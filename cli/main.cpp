@@ -28,9 +28,11 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("fdtess ") + fdtess::kVersion);
   app.require_subcommand(1);
 
-  // One line per subcommand.
+  // One line per subcommand: add_<name>_command() lives in cli/<name>_command.cpp and is
+  // declared in commands.h.
   const std::vector<fdtess::cli::Command> commands = {
       fdtess::cli::add_info_command(app),
+      fdtess::cli::add_tessellate_command(app),
   };
 
   try {

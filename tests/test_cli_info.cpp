@@ -149,6 +149,28 @@ TEST(CliInfo, NonManifoldVerticesAreListed) {
             std::string::npos);
 }
 
+TEST(CliInfo, RepairsAreListed) {
+  // The cube with its first face written the other way round.
+  const std::filesystem::path file = std::filesystem::temp_directory_path() /
+                                     ("fdtess_cli_repairs_" + std::to_string(::getpid()) + ".obj");
+  {
+    std::ofstream out(file);
+    out << "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\n"
+           "v -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
+           "f 2 3 4 1\nf 5 6 7 8\nf 1 2 6 5\nf 3 4 8 7\nf 1 5 8 4\nf 2 3 7 6\n";
+  }
+  const RunResult r = fdtess("info --json '" + file.string() + "'");
+  std::filesystem::remove(file);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["manifold"], true);
+  EXPECT_EQ(j["genus"], 0);
+  EXPECT_EQ(j["non_manifold"]["misoriented_faces"], 1);
+  ASSERT_EQ(j["non_manifold"]["repaired"].size(), 1u);
+  EXPECT_EQ(j["non_manifold"]["repaired"][0],
+            "reversed line 9 to agree with the orientation of its neighbours");
+}
+
 TEST(CliInfo, AMissingFileIsOneErrorLineAndExit1) {
   const RunResult r = fdtess("info " + arg("tests/data/mesh/no_such_file.obj"));
   EXPECT_EQ(r.exit_code, 1);

@@ -205,7 +205,7 @@ std::vector<EdgeUse> collect_edge_uses(const PolygonSoup& soup,
 }
 
 // Edges: counts, valences, components, non-manifold edges and the orientation relation.
-void analyse_edges(const PolygonSoup& soup, const std::vector<EdgeUse>& uses, Analysis& a,
+void analyse_edges(const std::vector<EdgeUse>& uses, Analysis& a,
                    ParitySets& components, ParitySets& orientation,
                    std::vector<std::uint32_t>& valence) {
   SoupTopology& t = a.topology;
@@ -232,7 +232,6 @@ void analyse_edges(const PolygonSoup& soup, const std::vector<EdgeUse>& uses, An
         t.non_orientable_faces.push_back(good[0]->face);
     }
   }
-  (void)soup;
 }
 
 // Vertex links: a vertex is manifold when its faces form one fan, i.e. are connected through
@@ -342,10 +341,9 @@ Analysis analyse(const PolygonSoup& soup) {
   t.vertices = static_cast<std::size_t>(std::count(referenced.begin(), referenced.end(), 1));
   t.unreferenced_vertices = soup.positions.size() - t.vertices;
 
-  ParitySets components(nf), orientation(nf);
+  ParitySets components(nf), orientation(nf);  // components only ever join with parity 0
   std::vector<std::uint32_t> valence(soup.positions.size(), 0);
-  analyse_edges(soup, collect_edge_uses(soup, degenerate, duplicate), a, components, orientation,
-                valence);
+  analyse_edges(collect_edge_uses(soup, degenerate, duplicate), a, components, orientation, valence);
   for (std::size_t v = 0; v < valence.size(); ++v)
     if (referenced[v]) ++t.valence_histogram[valence[v]];
   std::vector<std::uint8_t> is_root(nf, 0);
