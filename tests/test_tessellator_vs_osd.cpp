@@ -32,9 +32,10 @@ std::string case_name(const ::testing::TestParamInfo<Case>& info) {
   return s;
 }
 
+// atan2 keeps small angles accurate where acos of a dot product would stop near 2e-8.
 double angle_between(const Vec3r& a, const Vec3r& b) {
-  const double c = std::clamp(dot(a, b), -1.0, 1.0);
-  return std::acos(c);
+  const Vec3r c = cross(a, b);
+  return std::atan2(std::sqrt(dot(c, c)), dot(a, b));
 }
 
 struct CornerKind {

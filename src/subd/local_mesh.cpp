@@ -12,6 +12,21 @@ void LocalMesh::clear() {
   across.clear();
 }
 
+void LocalMesh::reserve(std::size_t quad_count, std::size_t point_count) {
+  points.reserve(point_count);
+  quads.reserve(quad_count);
+  boundary.reserve(quad_count);
+  across.reserve(quad_count);
+  link_scratch_.reserve(4 * quad_count);
+}
+
+void VertexRing::reserve(std::size_t count) {
+  edges.reserve(count + 1);
+  diagonals.reserve(count);
+  faces.reserve(count);
+  corner.reserve(count);
+}
+
 int LocalMesh::add_point(const Vec3r& p) {
   points.push_back(p);
   return static_cast<int>(points.size()) - 1;
@@ -25,28 +40,24 @@ void LocalMesh::add_quad(const std::array<int, 4>& corners, const std::array<boo
 void LocalMesh::link() {
   // Sort the directed edges by their undirected key, then pair each edge with its twin. A
   // local mesh has O(valence) quads, so sorting beats hashing here.
-  struct DirectedEdge {
-    std::uint64_t key;
-    int slot;  // 4*quad + k
-  };
-  std::vector<DirectedEdge> edges;
-  edges.reserve(quads.size() * 4);
+  // (undirected key, directed slot 4*quad + k)
+  auto& edges = link_scratch_;
+  edges.clear();
   for (int q = 0; q < static_cast<int>(quads.size()); ++q) {
     for (int k = 0; k < 4; ++k) {
       const auto a = static_cast<std::uint32_t>(quads[q][k]);
       const auto b = static_cast<std::uint32_t>(quads[q][(k + 1) & 3]);
       const std::uint64_t key = (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
-      edges.push_back({key, 4 * q + k});
+      edges.emplace_back(key, 4 * q + k);
     }
   }
-  std::sort(edges.begin(), edges.end(), [](const DirectedEdge& x, const DirectedEdge& y) {
-    return x.key < y.key || (x.key == y.key && x.slot < y.slot);
-  });
-  across.assign(quads.size(), {-1, -1, -1, -1});
+  std::sort(edges.begin(), edges.end());
+  across.assign(quads.size(), std::array<int, 4>{-1, -1, -1, -1});
   for (std::size_t i = 0; i + 1 < edges.size(); ++i) {
-    if (edges[i].key != edges[i + 1].key) continue;
-    across[edges[i].slot >> 2][edges[i].slot & 3] = edges[i + 1].slot;
-    across[edges[i + 1].slot >> 2][edges[i + 1].slot & 3] = edges[i].slot;
+    if (edges[i].first != edges[i + 1].first) continue;
+    const int a = edges[i].second, b = edges[i + 1].second;
+    across[a >> 2][a & 3] = b;
+    across[b >> 2][b & 3] = a;
     ++i;
   }
 }

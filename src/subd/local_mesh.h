@@ -4,6 +4,8 @@
 // B-spline control points from it (regular_patch.h), and the limit masks read the rings of its
 // corners (limit_masks.h). Its size is O(valence), whatever the depth.
 #include <array>
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "io/polygon_soup.h"
@@ -25,10 +27,15 @@ struct LocalMesh {
   std::vector<std::array<int, 4>> across;
 
   void clear();
+  // Reserves room for `quads` quads and `points` points (and the adjacency work of link()).
+  void reserve(std::size_t quad_count, std::size_t point_count);
   int add_point(const Vec3r& p);
   void add_quad(const std::array<int, 4>& corners, const std::array<bool, 4>& on_boundary);
   // Fills `across` from the quads; call after the last add_quad.
   void link();
+
+ private:
+  std::vector<std::pair<std::uint64_t, int>> link_scratch_;  // reused: no allocation per face
 };
 
 // The counter-clockwise ring of faces and neighbours around one vertex of a LocalMesh.
@@ -42,6 +49,7 @@ struct VertexRing {
   std::vector<int> diagonals;  // the corner of each incident quad opposite the vertex
   std::vector<int> faces;      // quad index of each incident face
   std::vector<int> corner;     // the vertex's corner index within each incident face
+  void reserve(std::size_t faces);
   int face_count() const { return static_cast<int>(faces.size()); }
   int slot_of_face(int quad) const;  // position of `quad` in `faces`, or -1
 };

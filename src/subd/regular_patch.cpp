@@ -70,10 +70,10 @@ bool fill_phantoms(ControlGrid& g, std::array<bool, 16>& known) {
 
 }  // namespace
 
-bool gather_regular_patch(const LocalMesh& mesh, int quad, BoundaryMode mode, ControlGrid& grid) {
+bool gather_regular_patch(const LocalMesh& mesh, int quad, BoundaryMode mode, ControlGrid& grid,
+                          VertexRing& ring) {
   std::array<int, 16> slots;
   slots.fill(-1);
-  VertexRing ring;
   for (int k = 0; k < 4; ++k) {
     if (!collect_ring(mesh, quad, k, ring)) return false;
     if (!is_regular_corner(ring, mode)) return false;

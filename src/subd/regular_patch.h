@@ -15,6 +15,8 @@ using ControlGrid = std::array<Vec3r, 16>;
 
 // Fills `grid` and returns true when all four corners of `quad` are regular and their rings
 // fit one 4x4 grid; returns false (grid unspecified) otherwise.
-bool gather_regular_patch(const LocalMesh& mesh, int quad, BoundaryMode mode, ControlGrid& grid);
+// `ring` is scratch space, reused between calls.
+bool gather_regular_patch(const LocalMesh& mesh, int quad, BoundaryMode mode, ControlGrid& grid,
+                          VertexRing& ring);
 
 }  // namespace fdtess

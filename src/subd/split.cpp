@@ -31,7 +31,7 @@ Vec3r vertex_point(const LocalMesh& m, const VertexRing& r, BoundaryMode mode) {
 struct Refiner {
   const LocalMesh& parent;
   LocalMesh& child;
-  std::vector<int> edge_point;  // per directed parent edge slot 4*q+k, child point index
+  std::vector<int>& edge_point;  // per directed parent edge slot 4*q+k, child point index
 
   // The child point on edge k of quad q, computed once per undirected edge.
   int edge_child(int q, int k, const std::vector<int>& face_child) {
@@ -53,21 +53,23 @@ struct Refiner {
 }  // namespace
 
 bool split_face(const LocalMesh& parent, int quad, BoundaryMode mode, LocalMesh& child,
-                std::array<int, 4>& child_quad) {
+                std::array<int, 4>& child_quad, SplitScratch& scratch) {
   const auto corners = parent.quads[quad];
   child.clear();
 
   std::array<int, 4> vertex_child{};
-  VertexRing ring;
+  VertexRing& ring = scratch.ring;
   for (int k = 0; k < 4; ++k) {
     if (!collect_ring(parent, quad, k, ring)) return false;
     vertex_child[k] = child.add_point(vertex_point(parent, ring, mode));
   }
   const int nq = static_cast<int>(parent.quads.size());
-  std::vector<int> face_child(nq);
+  std::vector<int>& face_child = scratch.face_child;
+  face_child.resize(nq);
   for (int q = 0; q < nq; ++q) face_child[q] = child.add_point(face_point(parent, q));
 
-  Refiner refiner{parent, child, std::vector<int>(4 * nq, -1)};
+  scratch.edge_point.assign(4 * nq, -1);
+  Refiner refiner{parent, child, scratch.edge_point};
   for (int q = 0; q < nq; ++q) {
     const auto& f = parent.quads[q];
     for (int j = 0; j < 4; ++j) {
@@ -88,10 +90,11 @@ bool split_face(const LocalMesh& parent, int quad, BoundaryMode mode, LocalMesh&
   return true;
 }
 
-int extract_neighbourhood(const LocalMesh& src, int quad, LocalMesh& dst) {
+int extract_neighbourhood(const LocalMesh& src, int quad, LocalMesh& dst, SplitScratch& scratch) {
   const auto corners = src.quads[quad];
   dst.clear();
-  std::vector<int> remap(src.points.size(), -1);
+  std::vector<int>& remap = scratch.remap;
+  remap.assign(src.points.size(), -1);
   int result = -1;
   for (int q = 0; q < static_cast<int>(src.quads.size()); ++q) {
     const auto& f = src.quads[q];

@@ -11,15 +11,21 @@
 
 namespace fdtess {
 
+// Buffers the splitter reuses from call to call, so that it allocates nothing per face.
+struct SplitScratch {
+  VertexRing ring;
+  std::vector<int> face_child, edge_point, remap;
+};
+
 // Refines the neighbourhood of `quad` in `parent` into `child`. child_quad[k] is the child of
 // the face at its corner k; its corner 0 is the child of that corner, its corner 1 the midpoint
 // child of edge k, corner 2 the face point, corner 3 the child of edge k-1 (OpenSubdiv's child
 // face order). Returns false if a corner's ring is incomplete in `parent`.
 bool split_face(const LocalMesh& parent, int quad, BoundaryMode mode, LocalMesh& child,
-                std::array<int, 4>& child_quad);
+                std::array<int, 4>& child_quad, SplitScratch& scratch);
 
 // Copies into `dst` the quads of `src` that touch a corner of `quad`, and returns the index of
 // `quad` in `dst`. Keeps the recursion's local mesh from growing level by level.
-int extract_neighbourhood(const LocalMesh& src, int quad, LocalMesh& dst);
+int extract_neighbourhood(const LocalMesh& src, int quad, LocalMesh& dst, SplitScratch& scratch);
 
 }  // namespace fdtess

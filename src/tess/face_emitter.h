@@ -21,7 +21,7 @@ namespace fdtess {
 template <class T>
 class FaceEmitter {
  public:
-  explicit FaceEmitter(bool derivatives) : derivatives_(derivatives) { states_.reserve(64); }
+  explicit FaceEmitter(bool derivatives) : derivatives_(derivatives) { states_.reserve(kMaxPlacedPatches); }
 
   template <class Out>
   void emit(const FacePlan& plan, Out& out);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "subd/split.h"
 
 namespace fdtess {
 namespace {
@@ -36,24 +35,32 @@ ControlGrid to_face_orientation(const ControlGrid& g, int turns) {
 
 }  // namespace
 
-FacePlanner::FacePlanner(BoundaryMode mode) : mode_(mode) {
-  // A chain of splits holds at most one irregular child per level below the first, and the
-  // first level at most four: a handful of buffers serve every depth.
-  stack_.reserve(8);
-}
-
-int FacePlanner::acquire() {
-  if (!free_.empty()) {
-    const int m = free_.back();
-    free_.pop_back();
-    return m;
+FacePlanner::FacePlanner(BoundaryMode mode, int max_valence) : mode_(mode) {
+  const std::size_t quads = neighbourhood_quads(max_valence), points = neighbourhood_points(max_valence);
+  // A split of a neighbourhood makes at most 4 child quads per quad at the face's corners and
+  // a point per quad, per edge at a corner and per corner.
+  refined_.reserve(4 * quads, 4 + 5 * quads);
+  // Four slots serve the first split's irregular children; each chain then reuses its own.
+  for (int s = 3; s >= 0; --s) {
+    slots_.emplace_back().reserve(quads, points);
+    free_slots_.push_back(s);
   }
-  pool_.emplace_back();
-  return static_cast<int>(pool_.size()) - 1;
+  stack_.reserve(8);
+  ring_.reserve(static_cast<std::size_t>(max_valence));
+  scratch_.ring.reserve(static_cast<std::size_t>(max_valence));
+  scratch_.face_child.reserve(quads);
+  scratch_.edge_point.reserve(4 * quads);
+  scratch_.remap.reserve(4 + 5 * quads);
 }
 
-void FacePlanner::release(int mesh) {
-  if (mesh >= 0) free_.push_back(mesh);
+int FacePlanner::acquire_slot() {
+  if (!free_slots_.empty()) {
+    const int slot = free_slots_.back();
+    free_slots_.pop_back();
+    return slot;
+  }
+  slots_.emplace_back();
+  return static_cast<int>(slots_.size()) - 1;
 }
 
 void FacePlanner::add_patch(const Frame& frame, const ControlGrid& grid, FacePlan& out) const {
@@ -77,41 +84,40 @@ void FacePlanner::add_corner_points(const LocalMesh& mesh, int quad, const Frame
 }
 
 bool FacePlanner::split_once(const LocalMesh& mesh, const Work& item, FacePlan& out) {
-  const int refined = acquire();
-  LocalMesh& child = pool_[refined];
   std::array<int, 4> child_quad{};
-  if (!split_face(mesh, item.quad, mode_, child, child_quad)) {
-    release(refined);
-    return false;
-  }
+  if (!split_face(mesh, item.quad, mode_, refined_, child_quad, scratch_)) return false;
   const int half = item.frame.size / 2;
+  int reusable = item.slot;  // the parent's neighbourhood is copied into refined_ by now
   ControlGrid grid;
   for (int k = 0; k < 4; ++k) {
     int a = kCornerOffset[k][0] * item.frame.size, b = kCornerOffset[k][1] * item.frame.size;
     rotate(item.frame.turns, a, b);
     const Frame cf{item.frame.oi + a, item.frame.oj + b, item.frame.turns + k, half};
-    if (gather_regular_patch(child, child_quad[k], mode_, grid)) {
+    if (gather_regular_patch(refined_, child_quad[k], mode_, grid, ring_)) {
       add_patch(cf, grid, out);
     } else if (item.depth == 1) {
-      add_corner_points(child, child_quad[k], cf, out);
+      add_corner_points(refined_, child_quad[k], cf, out);
     } else {
-      const int next = acquire();
-      LocalMesh& nb = pool_[next];
-      const int q = extract_neighbourhood(pool_[refined], child_quad[k], nb);
-      stack_.push_back({next, q, cf, item.depth - 1});
+      const int slot = reusable >= 0 ? reusable : acquire_slot();
+      reusable = -1;
+      const int q = extract_neighbourhood(refined_, child_quad[k], slots_[slot], scratch_);
+      stack_.push_back({slot, q, cf, item.depth - 1});
     }
   }
-  release(refined);
+  if (reusable >= 0) free_slots_.push_back(reusable);
   return true;
 }
 
 bool FacePlanner::plan(const LocalMesh& neighbourhood, int quad, int depth, FacePlan& out) {
+  // Reserving the most a face can need keeps the heap flat across depths.
+  out.patches.reserve(kMaxPlacedPatches);
+  out.points.reserve(kMaxPlacedPoints);
   out.size = 1 << depth;
   out.patches.clear();
   out.points.clear();
   ControlGrid grid;
   const Frame whole{0, 0, 0, out.size};
-  if (gather_regular_patch(neighbourhood, quad, mode_, grid)) {
+  if (gather_regular_patch(neighbourhood, quad, mode_, grid, ring_)) {
     add_patch(whole, grid, out);
     return true;
   }
@@ -122,11 +128,10 @@ bool FacePlanner::plan(const LocalMesh& neighbourhood, int quad, int depth, Face
   while (!stack_.empty() && ok) {
     const Work item = stack_.back();
     stack_.pop_back();
-    const LocalMesh& mesh = item.mesh < 0 ? neighbourhood : pool_[item.mesh];
+    const LocalMesh& mesh = item.slot < 0 ? neighbourhood : slots_[item.slot];
     ok = split_once(mesh, item, out);
-    release(item.mesh);
   }
-  for (const auto& w : stack_) release(w.mesh);
+  for (const auto& w : stack_) free_slots_.push_back(w.slot);
   std::sort(out.points.begin(), out.points.end(), [](const PlacedPoint& x, const PlacedPoint& y) {
     return x.j < y.j || (x.j == y.j && x.i < y.i);
   });

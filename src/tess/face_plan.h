@@ -13,12 +13,19 @@
 
 #include "subd/limit_masks.h"
 #include "subd/regular_patch.h"
+#include "subd/split.h"
 
 namespace fdtess {
 
 // Deepest level we tessellate to. 2^12 = 4096 quads per side per face: a single face then has
 // 16.8M quads; beyond that the output of any real mesh exceeds what a glTF file can hold.
 inline constexpr int kMaxDepth = 12;
+
+// Most sub-patches and mask points one face can need: the first split can leave four
+// irregular children (a face with four extraordinary corners), each a chain of splits that
+// places 3 regular children per level; each chain ends in one small quad of 4 mask points.
+inline constexpr int kMaxPlacedPatches = 4 * 3 * kMaxDepth + 4;
+inline constexpr int kMaxPlacedPoints = 4 * 4 + 4;
 
 struct PlacedPatch {
   int i0 = 0, j0 = 0;  // lattice position of the sub-patch's corner 0 (face orientation)
@@ -31,6 +38,11 @@ struct PlacedPoint {
   LimitSample sample;
 };
 
+// Room a neighbourhood needs when no vertex has more than `max_valence` faces: the faces
+// around a quad's four corners, and their points (at most 4 per quad, shared or not).
+inline std::size_t neighbourhood_quads(int max_valence) { return 4 * static_cast<std::size_t>(max_valence) + 4; }
+inline std::size_t neighbourhood_points(int max_valence) { return 4 * neighbourhood_quads(max_valence); }
+
 struct FacePlan {
   int size = 1;  // quads per side of the face lattice: 2^depth
   std::vector<PlacedPatch> patches;
@@ -41,7 +53,9 @@ struct FacePlan {
 // Plans faces one after another, reusing its buffers: no allocation grows with the depth.
 class FacePlanner {
  public:
-  explicit FacePlanner(BoundaryMode mode);
+  // `max_valence`: the most faces around any vertex of the mesh; the planner reserves its
+  // buffers for it up front, so tessellating allocates nothing further at any depth.
+  FacePlanner(BoundaryMode mode, int max_valence);
 
   // Plans face `quad` of `neighbourhood` (which must hold the complete rings of its corners)
   // at `depth` in 0..kMaxDepth. Returns false if the local refinement failed (a ring was
@@ -55,7 +69,7 @@ class FacePlanner {
     int size = 1;
   };
   struct Work {
-    int mesh;  // index into pool_, or -1 for the caller's neighbourhood
+    int slot;  // index into slots_, or -1 for the caller's neighbourhood
     int quad;
     Frame frame;
     int depth;
@@ -64,15 +78,18 @@ class FacePlanner {
   bool split_once(const LocalMesh& mesh, const Work& item, FacePlan& out);
   void add_patch(const Frame& frame, const ControlGrid& grid, FacePlan& out) const;
   void add_corner_points(const LocalMesh& mesh, int quad, const Frame& frame, FacePlan& out);
-  int acquire();
-  void release(int mesh);
+  int acquire_slot();
 
+  // Buffers keep fixed roles, so their capacities settle after the first levels and never
+  // grow with the depth: refined_ always receives a split, each slot an irregular child's
+  // neighbourhood. A chain of splits reuses its own slot level after level.
   BoundaryMode mode_;
-  std::deque<LocalMesh> pool_;  // a deque: references stay valid while it grows
-  std::vector<int> free_;
+  LocalMesh refined_;
+  std::deque<LocalMesh> slots_;  // a deque: references stay valid while it grows
+  std::vector<int> free_slots_;
   std::vector<Work> stack_;
+  SplitScratch scratch_;
   VertexRing ring_;
-  const LocalMesh* input_ = nullptr;
 };
 
 }  // namespace fdtess

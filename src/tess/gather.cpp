@@ -3,51 +3,44 @@
 #include <algorithm>
 
 namespace fdtess {
-namespace {
 
-struct Gatherer {
-  const SurfaceMesh& m;
-  LocalMesh& out;
-  std::vector<std::pair<std::uint32_t, int>> local;  // (mesh vertex, local index)
-  std::vector<FaceIndex> faces;
+int NeighbourhoodGatherer::local_index(VertexIndex v, LocalMesh& out) {
+  // Linear search: a neighbourhood has 16 points when regular, O(valence) otherwise.
+  for (const auto& [mv, li] : local_)
+    if (mv == v.idx()) return li;
+  const Point3& p = quads_.mesh.point(v);
+  const int li = out.add_point({p.x(), p.y(), p.z()});
+  local_.emplace_back(static_cast<std::uint32_t>(v.idx()), li);
+  return li;
+}
 
-  int local_index(VertexIndex v) {
-    for (const auto& [mv, li] : local)
-      if (mv == v.idx()) return li;
-    const Point3& p = m.point(v);
-    const int li = out.add_point({p.x(), p.y(), p.z()});
-    local.emplace_back(static_cast<std::uint32_t>(v.idx()), li);
-    return li;
+void NeighbourhoodGatherer::add_face(HalfedgeIndex start, LocalMesh& out) {
+  const SurfaceMesh& m = quads_.mesh;
+  std::array<int, 4> corners{};
+  std::array<bool, 4> border{};
+  HalfedgeIndex h = start;
+  for (int k = 0; k < 4; ++k) {
+    corners[k] = local_index(m.source(h), out);
+    border[k] = m.is_border(m.opposite(h));
+    h = m.next(h);
   }
+  out.add_quad(corners, border);
+}
 
-  void add_face(HalfedgeIndex start) {
-    std::array<int, 4> corners{};
-    std::array<bool, 4> border{};
-    HalfedgeIndex h = start;
-    for (int k = 0; k < 4; ++k) {
-      corners[k] = local_index(m.source(h));
-      border[k] = m.is_border(m.opposite(h));
-      h = m.next(h);
-    }
-    out.add_quad(corners, border);
-  }
-};
-
-}  // namespace
-
-int gather_neighbourhood(const QuadMesh& quads, FaceIndex face, LocalMesh& out) {
-  const SurfaceMesh& m = quads.mesh;
+int NeighbourhoodGatherer::gather(FaceIndex face, LocalMesh& out) {
+  const SurfaceMesh& m = quads_.mesh;
   out.clear();
-  Gatherer g{m, out, {}, {}};
-  g.faces.push_back(face);
-  g.add_face(quads.first_halfedge[face]);
+  local_.clear();
+  faces_.clear();
+  faces_.push_back(face);
+  add_face(quads_.first_halfedge[face], out);
   for (VertexIndex corner : CGAL::vertices_around_face(m.halfedge(face), m)) {
     for (HalfedgeIndex h : CGAL::halfedges_around_target(m.halfedge(corner), m)) {
       if (m.is_border(h)) continue;
       const FaceIndex f = m.face(h);
-      if (std::find(g.faces.begin(), g.faces.end(), f) != g.faces.end()) continue;
-      g.faces.push_back(f);
-      g.add_face(m.halfedge(f));
+      if (std::find(faces_.begin(), faces_.end(), f) != faces_.end()) continue;
+      faces_.push_back(f);
+      add_face(m.halfedge(f), out);
     }
   }
   out.link();

@@ -1,12 +1,27 @@
 #pragma once
 // Gathers the neighbourhood of one quad-mesh face from the CGAL halfedges into a LocalMesh:
 // every face incident to one of its four corners, with the surface boundary marked.
+#include <utility>
+#include <vector>
+
 #include "subd/local_mesh.h"
 #include "subd/quad_mesh.h"
 
 namespace fdtess {
 
-// Returns the index of `face` in `out` (its corner 0 is the face's corner 0).
-int gather_neighbourhood(const QuadMesh& quads, FaceIndex face, LocalMesh& out);
+class NeighbourhoodGatherer {
+ public:
+  explicit NeighbourhoodGatherer(const QuadMesh& quads) : quads_(quads) {}
+  // Fills `out` and returns the index of `face` in it (its corner 0 is the face's corner 0).
+  int gather(FaceIndex face, LocalMesh& out);
+
+ private:
+  int local_index(VertexIndex v, LocalMesh& out);
+  void add_face(HalfedgeIndex start, LocalMesh& out);
+
+  const QuadMesh& quads_;
+  std::vector<std::pair<std::uint32_t, int>> local_;  // (mesh vertex, local index), reused
+  std::vector<FaceIndex> faces_;
+};
 
 }  // namespace fdtess

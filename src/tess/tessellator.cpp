@@ -1,5 +1,6 @@
 #include "tess/tessellator.h"
 
+#include <algorithm>
 #include <string>
 
 #include "tess/face_emitter.h"
@@ -61,17 +62,24 @@ Tessellator::Tessellator(const ControlMesh& control, const TessellationOptions& 
     throw UsageError("depth 0 needs an all-quad mesh: this mesh has non-quad faces, which take one subdivision level");
   quads_ = make_quad_mesh(control, options.boundary);
   face_depth_ = quads ? options.depth : options.depth - 1;
+  for (VertexIndex v : quads_.mesh.vertices())
+    max_valence_ = std::max(max_valence_, static_cast<int>(quads_.mesh.degree(v)));
+  if (max_valence_ > kMaxValence)
+    throw InputError(control.soup.source, "", "a vertex has " + std::to_string(max_valence_) +
+                     " edges; at most " + std::to_string(kMaxValence) + " are supported");
 }
 
 void Tessellator::run(SampleSink& sink, std::size_t first, std::size_t last) const {
   LocalMesh neighbourhood;
-  FacePlanner planner(options_.boundary);
+  neighbourhood.reserve(neighbourhood_quads(max_valence_), neighbourhood_points(max_valence_));
+  NeighbourhoodGatherer gatherer(quads_);
+  FacePlanner planner(options_.boundary, max_valence_);
   FacePlan plan;
   FaceEmitter<double> emitter(options_.normals);
   auto buffer = std::make_unique<SpanBuffer>(sink, options_.normals);
   for (std::size_t f = first; f < last; ++f) {
     const FaceIndex face(static_cast<std::uint32_t>(f));
-    const int quad = gather_neighbourhood(quads_, face, neighbourhood);
+    const int quad = gatherer.gather(face, neighbourhood);
     if (!planner.plan(neighbourhood, quad, face_depth_, plan))
       throw std::logic_error("face " + std::to_string(f) + ": incomplete neighbourhood");
     sink.begin_face(static_cast<std::uint32_t>(f), plan.size);
@@ -84,10 +92,12 @@ void Tessellator::run(SampleSink& sink, std::size_t first, std::size_t last) con
 Tessellator::PatchCounts Tessellator::patch_counts() const {
   PatchCounts counts;
   LocalMesh neighbourhood;
+  NeighbourhoodGatherer gatherer(quads_);
   ControlGrid grid;
+  VertexRing ring;
   for (std::size_t f = 0; f < faces(); ++f) {
-    const int quad = gather_neighbourhood(quads_, FaceIndex(static_cast<std::uint32_t>(f)), neighbourhood);
-    if (gather_regular_patch(neighbourhood, quad, options_.boundary, grid))
+    const int quad = gatherer.gather(FaceIndex(static_cast<std::uint32_t>(f)), neighbourhood);
+    if (gather_regular_patch(neighbourhood, quad, options_.boundary, grid, ring))
       ++counts.regular;
     else
       ++counts.irregular;

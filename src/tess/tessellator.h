@@ -41,6 +41,7 @@ class Tessellator {
   QuadMesh quads_;
   TessellationOptions options_;
   int face_depth_;
+  int max_valence_ = 4;
 };
 
 }  // namespace fdtess
