@@ -126,7 +126,8 @@ TEST(CliInfo, ReadsStandardInputGivenAsDash) {
 }
 
 TEST(CliInfo, NonManifoldInputIsReportedWithExit0) {
-  const RunResult r = fdtess("info --json -d 2 " + arg("tests/data/mesh/draco_non_manifold_wrap.obj"));
+  const RunResult r =
+      fdtess("info --json -d 2 " + arg("tests/data/mesh/draco_non_manifold_wrap.obj"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json j = json::parse(r.out);
   EXPECT_EQ(j["manifold"], false);
@@ -248,8 +249,11 @@ TEST(CliInfo, OpenSubdivShapesMatchTheirPublishedStatistics) {
 }
 
 TEST(CliInfo, ToroidalTetHasGenus3AndCarHas31Components) {
-  EXPECT_EQ(json::parse(fdtess("info --json " + arg("tests/data/mesh/catmark_toroidal_tet.obj")).out)["genus"], 3);
-  const json car = json::parse(fdtess("info --json " + arg("tests/data/mesh/catmark_car.obj")).out);
+  const json tet =
+      json::parse(fdtess("info --json " + arg("tests/data/mesh/catmark_toroidal_tet.obj")).out);
+  EXPECT_EQ(tet["genus"], 3);
+  const json car =
+      json::parse(fdtess("info --json " + arg("tests/data/mesh/catmark_car.obj")).out);
   EXPECT_EQ(car["components"], 31);
   EXPECT_EQ(car["boundary_loops"], 11);
 }

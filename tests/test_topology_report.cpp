@@ -95,13 +95,14 @@ std::size_t welded_samples(const std::vector<Quad>& quads, int n) {
           samples.insert({0, c[k], 0, 0});
         } else if (ei || ej) {
           // Edge from corner a to corner b, t steps from a.
-          std::uint32_t a, b;
-          int t;
-          if (j == 0) a = c[0], b = c[1], t = i;
-          else if (i == n) a = c[1], b = c[2], t = j;
-          else if (j == n) a = c[3], b = c[2], t = i;
-          else a = c[0], b = c[3], t = j;
-          if (a > b) std::swap(a, b), t = n - t;
+          auto [a, b, t] = j == 0   ? std::tuple{c[0], c[1], i}
+                           : i == n ? std::tuple{c[1], c[2], j}
+                           : j == n ? std::tuple{c[3], c[2], i}
+                                    : std::tuple{c[0], c[3], j};
+          if (a > b) {
+            std::swap(a, b);
+            t = n - t;
+          }
           samples.insert({1, a, b, t});
         } else {
           samples.insert({2, q, std::uint64_t(i) << 32 | std::uint32_t(j), 0});
@@ -159,12 +160,14 @@ TEST(TopologyReport, OpenGridHasOneBoundaryLoopAndNoGenus) {
 }
 
 TEST(TopologyReport, BoundaryCornersOfValence2AreRegularOnlyUnderEdgeAndCorner) {
-  const TopologyReport corner = report_of("data/open_grid.obj", at_depth(1, BoundaryMode::kEdgeAndCorner));
+  const TopologyReport corner =
+      report_of("data/open_grid.obj", at_depth(1, BoundaryMode::kEdgeAndCorner));
   EXPECT_EQ(corner.boundary, BoundaryMode::kEdgeAndCorner);
   EXPECT_EQ(corner.extraordinary_vertices, 0u);
   EXPECT_EQ(corner.output->patches_regular, 9u);
 
-  const TopologyReport edge = report_of("data/open_grid.obj", at_depth(1, BoundaryMode::kEdgeOnly));
+  const TopologyReport edge =
+      report_of("data/open_grid.obj", at_depth(1, BoundaryMode::kEdgeOnly));
   EXPECT_EQ(edge.boundary, BoundaryMode::kEdgeOnly);
   EXPECT_EQ(edge.extraordinary_vertices, 4u);  // the four corners
   EXPECT_EQ(edge.interior_extraordinary_vertices, 0u);
@@ -200,7 +203,8 @@ TEST(TopologyReport, OutputVerticesOfQuadMeshesAreTheWeldedLatticeSamples) {
     for (int d = 0; d <= 3; ++d) {
       const OutputCounts o = *report_topology(cm, at_depth(d)).output;
       const int n = 1 << d;
-      EXPECT_EQ(o.vertices, welded_samples(tessellated_quads(cm.soup, false), n)) << file << " d=" << d;
+      EXPECT_EQ(o.vertices, welded_samples(tessellated_quads(cm.soup, false), n))
+          << file << " d=" << d;
       EXPECT_EQ(o.triangles, 2u * cm.soup.faces() * n * n) << file << " d=" << d;
     }
   }

@@ -304,7 +304,8 @@ void choose_flips(const PolygonSoup& soup, const std::vector<std::uint8_t>& skip
     const std::uint32_t root = a.orientation_component[f];
     if (bad[root]) continue;
     const std::uint32_t zeros = count[root] - ones[root];
-    const std::uint8_t flip_class = ones[root] != zeros ? (ones[root] < zeros) : !first_parity[root];
+    const std::uint8_t flip_class =
+        ones[root] != zeros ? (ones[root] < zeros) : !first_parity[root];
     a.flip[f] = orientation.find(f).second == flip_class;
     a.topology.misoriented_faces += a.flip[f];
   }
@@ -343,7 +344,8 @@ Analysis analyse(const PolygonSoup& soup) {
 
   ParitySets components(nf), orientation(nf);  // components only ever join with parity 0
   std::vector<std::uint32_t> valence(soup.positions.size(), 0);
-  analyse_edges(collect_edge_uses(soup, degenerate, duplicate), a, components, orientation, valence);
+  analyse_edges(collect_edge_uses(soup, degenerate, duplicate), a, components, orientation,
+                valence);
   for (std::size_t v = 0; v < valence.size(); ++v)
     if (referenced[v]) ++t.valence_histogram[valence[v]];
   std::vector<std::uint8_t> is_root(nf, 0);

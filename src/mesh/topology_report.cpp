@@ -16,17 +16,19 @@ BoundaryMode resolve_boundary(const TopologyOptions& options, const PolygonSoup&
   return BoundaryMode::kEdgeAndCorner;
 }
 
+[[noreturn]] void throw_overflow(int depth) {
+  throw UsageError("depth " + std::to_string(depth) + ": the output counts do not fit in 64 bits");
+}
+
 std::uint64_t checked_mul(std::uint64_t a, std::uint64_t b, int depth) {
   std::uint64_t r = 0;
-  if (__builtin_mul_overflow(a, b, &r))
-    throw UsageError("depth " + std::to_string(depth) + ": the output counts do not fit in 64 bits");
+  if (__builtin_mul_overflow(a, b, &r)) throw_overflow(depth);
   return r;
 }
 
 std::uint64_t checked_add(std::uint64_t a, std::uint64_t b, int depth) {
   std::uint64_t r = 0;
-  if (__builtin_add_overflow(a, b, &r))
-    throw UsageError("depth " + std::to_string(depth) + ": the output counts do not fit in 64 bits");
+  if (__builtin_add_overflow(a, b, &r)) throw_overflow(depth);
   return r;
 }
 
