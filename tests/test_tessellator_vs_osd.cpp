@@ -165,3 +165,41 @@ INSTANTIATE_TEST_SUITE_P(
 
 }  // namespace
 }  // namespace fdtess::testing
+
+namespace fdtess::testing {
+namespace {
+
+// An m x n torus of quads. Small ones wrap onto themselves: a face's 4x4 control grid then
+// repeats vertices, which the regular-patch gatherer must notice.
+PolygonSoup torus(int m, int n) {
+  PolygonSoup s;
+  s.source = "torus";
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double a = 2 * M_PI * i / m, b = 2 * M_PI * j / n;
+      s.positions.push_back({(2 + 0.7 * std::cos(b)) * std::cos(a), (2 + 0.7 * std::cos(b)) * std::sin(a), 0.7 * std::sin(b)});
+    }
+  auto at = [&](int i, int j) { return static_cast<std::uint32_t>(((i + m) % m) * n + (j + n) % n); };
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < n; ++j) {
+      for (auto v : {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)}) s.face_vertices.push_back(v);
+      s.face_offsets.push_back(static_cast<std::uint32_t>(s.face_vertices.size()));
+      s.face_origin.push_back("face");
+    }
+  return s;
+}
+
+TEST(TessellatorVsOpenSubdivGenerated, SmallToriThatWrapOntoThemselves) {
+  for (auto [m, n] : {std::pair{3, 3}, std::pair{3, 4}, std::pair{3, 7}, std::pair{5, 3}}) {
+    SCOPED_TRACE("torus " + std::to_string(m) + "x" + std::to_string(n));
+    const ControlMesh control = build_control_mesh(torus(m, n));
+    for (int depth : {1, 3, 5}) {
+      const Errors e = compare(control, depth, BoundaryMode::kEdgeAndCorner);
+      EXPECT_LE(e.position, 1e-6);
+      EXPECT_LE(e.normal, 1e-4);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace fdtess::testing

@@ -27,6 +27,43 @@ void NeighbourhoodGatherer::add_face(HalfedgeIndex start, LocalMesh& out) {
   out.add_quad(corners, border);
 }
 
+bool NeighbourhoodGatherer::gather_interior_regular(FaceIndex face, ControlGrid& grid) const {
+  const SurfaceMesh& m = quads_.mesh;
+  // Grid slot of corner k and the slot steps of its ring: neighbour i of corner k lies at
+  // corner + rot^i(edge k direction), diagonal i at corner + rot^i + rot^(i+1) (regular_patch.h).
+  static constexpr int kCorner[4][2] = {{1, 1}, {2, 1}, {2, 2}, {1, 2}};
+  static constexpr int kDir[4][2] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
+  std::array<std::uint32_t, 16> slot;
+  slot.fill(UINT32_MAX);
+  auto place = [&](int a, int b, VertexIndex v) {
+    std::uint32_t& s = slot[4 * b + a];
+    if (s != UINT32_MAX && s != v.idx()) return false;
+    s = static_cast<std::uint32_t>(v.idx());
+    return true;
+  };
+  HalfedgeIndex out_edge = quads_.first_halfedge[face];
+  for (int k = 0; k < 4; ++k, out_edge = m.next(out_edge)) {
+    HalfedgeIndex o = out_edge;
+    for (int i = 0; i < 4; ++i) {
+      if (m.is_border(o) || m.is_border(m.opposite(o))) return false;
+      const int d = (k + i) & 3, d1 = (k + i + 1) & 3;
+      const HalfedgeIndex nx = m.next(o);
+      if (m.next(m.next(nx)) != m.prev(o)) return false;  // not a quad
+      if (!place(kCorner[k][0] + kDir[d][0], kCorner[k][1] + kDir[d][1], m.target(o))) return false;
+      if (!place(kCorner[k][0] + kDir[d][0] + kDir[d1][0], kCorner[k][1] + kDir[d][1] + kDir[d1][1], m.target(nx)))
+        return false;
+      o = m.opposite(m.prev(o));
+      if ((o == out_edge) != (i == 3)) return false;  // the corner has other than 4 faces
+    }
+  }
+  for (int s = 0; s < 16; ++s) {
+    if (slot[s] == UINT32_MAX) return false;
+    const Point3& p = m.point(VertexIndex(slot[s]));
+    grid[s] = {p.x(), p.y(), p.z()};
+  }
+  return true;
+}
+
 int NeighbourhoodGatherer::gather(FaceIndex face, LocalMesh& out) {
   const SurfaceMesh& m = quads_.mesh;
   out.clear();

@@ -6,6 +6,7 @@
 
 #include "subd/local_mesh.h"
 #include "subd/quad_mesh.h"
+#include "subd/regular_patch.h"
 
 namespace fdtess {
 
@@ -14,6 +15,11 @@ class NeighbourhoodGatherer {
   explicit NeighbourhoodGatherer(const QuadMesh& quads) : quads_(quads) {}
   // Fills `out` and returns the index of `face` in it (its corner 0 is the face's corner 0).
   int gather(FaceIndex face, LocalMesh& out);
+
+  // The fast path for the common case: when the face and its eight neighbours form a 4x4
+  // grid of interior valence-4 vertices, reads the 16 control points straight off the
+  // halfedges and returns true. Otherwise returns false; gather() handles every case.
+  bool gather_interior_regular(FaceIndex face, ControlGrid& grid) const;
 
  private:
   int local_index(VertexIndex v, LocalMesh& out);

@@ -75,13 +75,20 @@ void Tessellator::run(SampleSink& sink, std::size_t first, std::size_t last) con
   NeighbourhoodGatherer gatherer(quads_);
   FacePlanner planner(options_.boundary, max_valence_);
   FacePlan plan;
+  ControlGrid fast_grid;
   FaceEmitter<double> emitter(options_.normals);
   auto buffer = std::make_unique<SpanBuffer>(sink, options_.normals);
   for (std::size_t f = first; f < last; ++f) {
     const FaceIndex face(static_cast<std::uint32_t>(f));
-    const int quad = gatherer.gather(face, neighbourhood);
-    if (!planner.plan(neighbourhood, quad, face_depth_, plan))
-      throw std::logic_error("face " + std::to_string(f) + ": incomplete neighbourhood");
+    if (gatherer.gather_interior_regular(face, fast_grid)) {
+      plan.size = 1 << face_depth_;
+      plan.points.clear();
+      plan.patches.assign(1, PlacedPatch{0, 0, plan.size, fast_grid});
+    } else {
+      const int quad = gatherer.gather(face, neighbourhood);
+      if (!planner.plan(neighbourhood, quad, face_depth_, plan))
+        throw std::logic_error("face " + std::to_string(f) + ": incomplete neighbourhood");
+    }
     sink.begin_face(static_cast<std::uint32_t>(f), plan.size);
     buffer->begin(static_cast<std::uint32_t>(f));
     emitter.emit(plan, *buffer);
