@@ -32,8 +32,12 @@ TEST(Gather, FastRegularPathAgreesWithTheGeneralPath) {
         EXPECT_EQ(fast[s].z, general[s].z);
       }
     }
-    if (std::string(mesh) == "data/torus_4x4.obj") EXPECT_EQ(accepted, 16u);
-    if (std::string(mesh) == "data/cube.obj") EXPECT_EQ(accepted, 0u);
+    if (std::string(mesh) == "data/torus_4x4.obj") {
+      EXPECT_EQ(accepted, 16u);
+    }
+    if (std::string(mesh) == "data/cube.obj") {
+      EXPECT_EQ(accepted, 0u);
+    }
   }
 }
 

@@ -67,7 +67,9 @@ TEST(OperationCounts, ReproduceTable1ForTheRegularTorus) {
     std::cout << "  " << depth << "     | " << per_quad << " | " << std::lround(per_quad) << "\n";
     EXPECT_EQ(out.samples, static_cast<std::size_t>(16 * (n + 1) * (n + 1)));
     EXPECT_DOUBLE_EQ(per_quad, (3 * n * (n + 1) + 12 * n) / (n * n));
-    if (depth >= 5) EXPECT_EQ(std::lround(per_quad), 3);
+    if (depth >= 5) {
+      EXPECT_EQ(std::lround(per_quad), 3);
+    }
   }
 }
 

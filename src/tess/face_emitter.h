@@ -23,8 +23,11 @@ class FaceEmitter {
  public:
   explicit FaceEmitter(bool derivatives) : derivatives_(derivatives) { states_.reserve(kMaxPlacedPatches); }
 
+  // Emits rows [row_begin, row_end) of the face (all of them by default). Rows before
+  // row_begin are stepped through, not skipped, so every row comes out bit-identical to a
+  // whole-face run: a face can be cut into bands for parallel work.
   template <class Out>
-  void emit(const FacePlan& plan, Out& out);
+  void emit(const FacePlan& plan, Out& out, int row_begin = 0, int row_end = -1);
 
  private:
   struct PatchState {
@@ -93,7 +96,8 @@ void FaceEmitter<T>::emit_row(const PatchState& s, int j, int first_i, Out& out)
 
 template <class T>
 template <class Out>
-void FaceEmitter<T>::emit(const FacePlan& plan, Out& out) {
+void FaceEmitter<T>::emit(const FacePlan& plan, Out& out, int row_begin, int row_end) {
+  if (row_end < 0) row_end = plan.size + 1;
   states_.clear();
   for (const auto& p : plan.patches) states_.push_back({&p, T(1.0 / p.size), {}, {}});
   std::sort(states_.begin(), states_.end(), [](const PatchState& x, const PatchState& y) {
@@ -110,19 +114,21 @@ void FaceEmitter<T>::emit(const FacePlan& plan, Out& out) {
       out.point(cursor, j, points[point].sample);
     }
   };
-  for (int j = 0; j <= plan.size; ++j) {
+  for (int j = 0; j < row_end; ++j) {
+    const bool wanted = j >= row_begin;
     int cursor = 0;
     for (auto& s : states_) {
       const PlacedPatch& p = *s.patch;
       if (j < p.j0 || j > p.j0 + p.size) continue;
       if (j == p.j0) start_columns(s);
-      if (p.i0 + p.size >= cursor) {
+      if (wanted && p.i0 + p.size >= cursor) {
         fill_points(j, cursor, p.i0);
         emit_row(s, j, cursor, out);
         cursor = p.i0 + p.size + 1;
       }
       if (j < p.j0 + p.size) step_columns(s);
     }
+    if (!wanted) continue;
     fill_points(j, cursor, plan.size + 1);
     out.end_row(j);
   }

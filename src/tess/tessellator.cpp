@@ -1,6 +1,7 @@
 #include "tess/tessellator.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <string>
 
 #include "tess/face_emitter.h"
@@ -69,31 +70,58 @@ Tessellator::Tessellator(const ControlMesh& control, const TessellationOptions& 
                      " edges; at most " + std::to_string(kMaxValence) + " are supported");
 }
 
-void Tessellator::run(SampleSink& sink, std::size_t first, std::size_t last) const {
+struct TessellationWorker::State {
+  State(const Tessellator& t, const TessellationOptions& o, int max_valence, const QuadMesh& quads)
+      : gatherer(quads), planner(o.boundary, max_valence), emitter(o.normals), normals(o.normals) {
+    neighbourhood.reserve(neighbourhood_quads(max_valence), neighbourhood_points(max_valence));
+    (void)t;
+  }
   LocalMesh neighbourhood;
-  neighbourhood.reserve(neighbourhood_quads(max_valence_), neighbourhood_points(max_valence_));
-  NeighbourhoodGatherer gatherer(quads_);
-  FacePlanner planner(options_.boundary, max_valence_);
+  NeighbourhoodGatherer gatherer;
+  FacePlanner planner;
   FacePlan plan;
   ControlGrid fast_grid;
-  FaceEmitter<double> emitter(options_.normals);
-  auto buffer = std::make_unique<SpanBuffer>(sink, options_.normals);
-  for (std::size_t f = first; f < last; ++f) {
-    const FaceIndex face(static_cast<std::uint32_t>(f));
-    if (gatherer.gather_interior_regular(face, fast_grid)) {
-      plan.size = 1 << face_depth_;
-      plan.points.clear();
-      plan.patches.assign(1, PlacedPatch{0, 0, plan.size, fast_grid});
+  FaceEmitter<double> emitter;
+  bool normals;
+  std::size_t planned_face = SIZE_MAX;
+};
+
+TessellationWorker::TessellationWorker(const Tessellator& tessellator)
+    : tess_(tessellator),
+      state_(std::make_unique<State>(tessellator, tessellator.options_, tessellator.max_valence_, tessellator.quads_)) {}
+
+TessellationWorker::~TessellationWorker() = default;
+
+void TessellationWorker::run(SampleSink& sink, std::size_t first, std::size_t last) {
+  for (std::size_t f = first; f < last; ++f) run_rows(sink, f, 0, tess_.lattice_size() + 1);
+}
+
+void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin, int row_end) {
+  State& st = *state_;
+  const FaceIndex face(static_cast<std::uint32_t>(f));
+  if (st.planned_face != f) {
+    if (st.gatherer.gather_interior_regular(face, st.fast_grid)) {
+      st.plan.size = tess_.lattice_size();
+      st.plan.points.clear();
+      st.plan.patches.assign(1, PlacedPatch{0, 0, st.plan.size, st.fast_grid});
     } else {
-      const int quad = gatherer.gather(face, neighbourhood);
-      if (!planner.plan(neighbourhood, quad, face_depth_, plan))
+      const int quad = st.gatherer.gather(face, st.neighbourhood);
+      if (!st.planner.plan(st.neighbourhood, quad, tess_.face_depth_, st.plan))
         throw std::logic_error("face " + std::to_string(f) + ": incomplete neighbourhood");
     }
-    sink.begin_face(static_cast<std::uint32_t>(f), plan.size);
-    buffer->begin(static_cast<std::uint32_t>(f));
-    emitter.emit(plan, *buffer);
-    sink.end_face(static_cast<std::uint32_t>(f));
+    st.planned_face = f;
   }
+  const auto id = static_cast<std::uint32_t>(f);
+  if (row_begin == 0) sink.begin_face(id, st.plan.size);
+  SpanBuffer buffer(sink, st.normals);
+  buffer.begin(id);
+  st.emitter.emit(st.plan, buffer, row_begin, row_end);
+  if (row_end == st.plan.size + 1) sink.end_face(id);
+}
+
+void Tessellator::run(SampleSink& sink, std::size_t first, std::size_t last) const {
+  TessellationWorker worker(*this);
+  worker.run(sink, first, last);
 }
 
 Tessellator::PatchCounts Tessellator::patch_counts() const {

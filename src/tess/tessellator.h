@@ -38,10 +38,32 @@ class Tessellator {
   PatchCounts patch_counts() const;
 
  private:
+  friend class TessellationWorker;
   QuadMesh quads_;
   TessellationOptions options_;
   int face_depth_;
   int max_valence_ = 4;
+};
+
+// The per-thread state of a tessellation: reusable buffers reserved for the mesh's largest
+// valence. Tessellator::run makes one; a parallel run makes one per thread.
+class TessellationWorker {
+ public:
+  explicit TessellationWorker(const Tessellator& tessellator);
+  ~TessellationWorker();
+  TessellationWorker(const TessellationWorker&) = delete;
+  TessellationWorker& operator=(const TessellationWorker&) = delete;
+
+  // Whole faces [first, last), in order.
+  void run(SampleSink& sink, std::size_t first, std::size_t last);
+  // Rows [row_begin, row_end) of one face: begin_face comes with row 0 and end_face with the
+  // last row, so consecutive bands of a face replay exactly as a whole-face run.
+  void run_rows(SampleSink& sink, std::size_t face, int row_begin, int row_end);
+
+ private:
+  struct State;
+  const Tessellator& tess_;
+  std::unique_ptr<State> state_;
 };
 
 }  // namespace fdtess

@@ -1,0 +1,146 @@
+#include "tess/parallel_tessellation.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_pipeline.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <memory>
+#include <vector>
+
+namespace fdtess {
+namespace {
+
+struct Band {
+  std::size_t face;
+  int row_begin, row_end;
+};
+
+// What a worker produced for one chunk: the sink calls, recorded for in-order replay.
+class RecordingSink : public SampleSink {
+ public:
+  // Chunks are reused, so after the first round nothing here allocates or page-faults.
+  void reset(std::size_t samples) {
+    events_.clear();
+    positions_.clear();
+    normals_.clear();
+    positions_.reserve(samples);
+    normals_.reserve(samples);
+  }
+  void begin_face(std::uint32_t face, int size) override { events_.push_back({Kind::kBegin, face, size, 0, 0, 0}); }
+  void samples(const SampleSpan& s) override {
+    events_.push_back({Kind::kSpan, s.face, s.row, s.first, s.count, positions_.size()});
+    positions_.insert(positions_.end(), s.positions, s.positions + s.count);
+    if (s.normals) normals_.insert(normals_.end(), s.normals, s.normals + s.count);
+    has_normals_ = s.normals != nullptr;
+  }
+  void end_face(std::uint32_t face) override { events_.push_back({Kind::kEnd, face, 0, 0, 0, 0}); }
+
+  void replay(SampleSink& sink) const {
+    for (const Event& e : events_) {
+      switch (e.kind) {
+        case Kind::kBegin: sink.begin_face(e.face, e.a); break;
+        case Kind::kEnd: sink.end_face(e.face); break;
+        case Kind::kSpan:
+          sink.samples({e.face, e.a, e.b, e.count, positions_.data() + e.offset,
+                        has_normals_ ? normals_.data() + e.offset : nullptr});
+          break;
+      }
+    }
+  }
+
+ private:
+  enum class Kind { kBegin, kSpan, kEnd };
+  struct Event {
+    Kind kind;
+    std::uint32_t face;
+    int a, b, count;  // begin: a = size; span: a = row, b = first
+    std::size_t offset;
+  };
+  std::vector<Event> events_;
+  std::vector<Vec3r> positions_, normals_;
+  bool has_normals_ = false;
+};
+
+struct Chunk {
+  std::vector<Band> bands;
+  RecordingSink recording;
+};
+
+// Cuts the run into chunks of about `budget` samples, rows of one face at a time.
+class ChunkSource {
+ public:
+  ChunkSource(const Tessellator& t, std::size_t budget)
+      : faces_(t.faces()), rows_(t.lattice_size() + 1), budget_(std::max<std::size_t>(budget, 1)) {}
+
+  // A chunk overshoots the budget by less than one row.
+  std::size_t most_samples() const { return budget_ + static_cast<std::size_t>(rows_); }
+
+  bool next(Chunk& chunk) {
+    chunk.bands.clear();
+    std::size_t samples = 0;
+    while (face_ < faces_ && samples < budget_) {
+      const std::size_t rows_wanted = (budget_ - samples + rows_ - 1) / rows_;
+      const int take = static_cast<int>(std::min<std::size_t>(rows_wanted, static_cast<std::size_t>(rows_ - row_)));
+      chunk.bands.push_back({face_, row_, row_ + take});
+      samples += static_cast<std::size_t>(take) * static_cast<std::size_t>(rows_);
+      row_ += take;
+      if (row_ == rows_) {
+        row_ = 0;
+        ++face_;
+      }
+    }
+    return !chunk.bands.empty();
+  }
+
+ private:
+  std::size_t faces_;
+  int rows_;
+  std::size_t budget_;
+  std::size_t face_ = 0;
+  int row_ = 0;
+};
+
+}  // namespace
+
+void run_parallel(const Tessellator& tessellator, SampleSink& sink, const ParallelOptions& options) {
+  if (options.threads <= 1) {
+    tessellator.run(sink);
+    return;
+  }
+  ChunkSource source(tessellator, options.samples_per_chunk);
+  tbb::enumerable_thread_specific<std::unique_ptr<TessellationWorker>> workers;
+  tbb::task_arena arena(options.threads);
+  // Two chunks in flight per thread keep the workers busy while the writer drains. Tokens
+  // finish in order (the last stage is serial in order), so when the source starts chunk k,
+  // chunk k - tokens is done and its buffers can be reused.
+  const std::size_t tokens = 2 * static_cast<std::size_t>(options.threads);
+  std::vector<Chunk> chunks(tokens);
+  std::size_t next_chunk = 0;
+  arena.execute([&] {
+    tbb::parallel_pipeline(
+        tokens,
+        tbb::make_filter<void, Chunk*>(tbb::filter_mode::serial_in_order,
+                                       [&](tbb::flow_control& fc) -> Chunk* {
+                                         Chunk* chunk = &chunks[next_chunk++ % tokens];
+                                         if (!source.next(*chunk)) {
+                                           fc.stop();
+                                           return nullptr;
+                                         }
+                                         return chunk;
+                                       }) &
+            tbb::make_filter<Chunk*, Chunk*>(tbb::filter_mode::parallel,
+                                             [&](Chunk* chunk) {
+                                               auto& worker = workers.local();
+                                               if (!worker) worker = std::make_unique<TessellationWorker>(tessellator);
+                                               chunk->recording.reset(source.most_samples());
+                                               for (const Band& b : chunk->bands)
+                                                 worker->run_rows(chunk->recording, b.face, b.row_begin, b.row_end);
+                                               return chunk;
+                                             }) &
+            tbb::make_filter<Chunk*, void>(tbb::filter_mode::serial_in_order,
+                                           [&](Chunk* chunk) { chunk->recording.replay(sink); }));
+  });
+}
+
+}  // namespace fdtess

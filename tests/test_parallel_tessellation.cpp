@@ -1,0 +1,57 @@
+// A parallel run hands the sink exactly what a serial run does: the same calls in the same
+// order with bit-identical samples, whatever the thread count and however faces are cut.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <vector>
+
+#include "tess/parallel_tessellation.h"
+#include "tess_test_support.h"
+
+namespace fdtess::testing {
+namespace {
+
+// Every call and every sample's bits, in order.
+class LogSink : public SampleSink {
+ public:
+  void begin_face(std::uint32_t face, int size) override { log_.insert(log_.end(), {1.0, double(face), double(size)}); }
+  void samples(const SampleSpan& s) override {
+    log_.insert(log_.end(), {2.0, double(s.face), double(s.row), double(s.first), double(s.count)});
+    for (int k = 0; k < s.count; ++k) {
+      log_.insert(log_.end(), {s.positions[k].x, s.positions[k].y, s.positions[k].z});
+      log_.insert(log_.end(), {s.normals[k].x, s.normals[k].y, s.normals[k].z});
+    }
+  }
+  void end_face(std::uint32_t face) override { log_.insert(log_.end(), {3.0, double(face)}); }
+  const std::vector<double>& log() const { return log_; }
+
+ private:
+  std::vector<double> log_;
+};
+
+bool bitwise_equal(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+TEST(ParallelTessellation, MatchesTheSerialRunBitForBit) {
+  for (const char* mesh : {"data/spot.obj", "data/cube.obj", "data/open_grid.obj"}) {
+    SCOPED_TRACE(mesh);
+    const ControlMesh control = load_mesh(mesh);
+    TessellationOptions options;
+    options.depth = 4;
+    const Tessellator tess(control, options);
+    LogSink serial;
+    tess.run(serial);
+    for (int threads : {2, 3}) {
+      // Small chunks cut faces into row bands: the hardest case for determinism.
+      for (std::size_t chunk : {std::size_t{50}, std::size_t{1} << 16}) {
+        LogSink parallel;
+        run_parallel(tess, parallel, {threads, chunk});
+        EXPECT_TRUE(bitwise_equal(serial.log(), parallel.log())) << threads << " threads, chunks of " << chunk;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace fdtess::testing
