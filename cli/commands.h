@@ -17,5 +17,7 @@ struct Command {
 
 // `fdtess info INPUT [--json] [-d N] [--boundary MODE] [--input-format FORMAT]`.
 Command add_info_command(CLI::App& parent);
+// `fdtess tessellate INPUT -o OUTPUT [-d N] [--format F] ...` (tessellate_command.h).
+Command add_tessellate_command(CLI::App& parent);
 
 }  // namespace fdtess::cli

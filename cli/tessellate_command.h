@@ -1,0 +1,31 @@
+#pragma once
+// `fdtess tessellate`: reads a control mesh, tessellates its limit surface and streams the result
+// to a .glb, .gltf (+ .bin), .obj or .ply file or to standard output (src/out/mesh_writer.h).
+#include <optional>
+#include <string>
+
+#include "io/polygon_soup.h"
+
+namespace fdtess::cli {
+
+// The depth when -d is not given: 8 x 8 quads per face, smooth at a glance and still small.
+inline constexpr int kDefaultTessellateDepth = 3;
+
+struct TessellateOptions {
+  std::string input;         // a path, or "-" for standard input
+  std::string output;        // a path, or "-" for standard output
+  std::string format;        // "", "glb", "gltf", "obj" or "ply"; "" = from the output's name
+  std::string input_format;  // "", "obj", "gltf" or "glb"
+  int depth = kDefaultTessellateDepth;
+  std::optional<BoundaryMode> boundary;  // unset: the file's tag, else edge-and-corner
+  bool triangles = false;                // OBJ and PLY: triangles instead of quads
+  bool stats = false;                    // one JSON line on standard error at the end
+  bool quiet = false;                    // no warnings
+};
+
+// Runs `tessellate`. Returns the exit code; throws InputError, UsageError or OutputError. A reader
+// that closed the output (EPIPE) ends the run with kOutputError and no message; SIGINT or SIGTERM
+// while writing removes the partial output and returns kInterrupted.
+int run_tessellate(const TessellateOptions& options);
+
+}  // namespace fdtess::cli

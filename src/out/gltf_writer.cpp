@@ -1,0 +1,433 @@
+#include "out/gltf_writer.h"
+
+#include <cctype>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fdtess/version.h"
+#include "out/float_text.h"
+#include "out/lattice_numbering.h"
+#include "out/output_file.h"
+#include "out/vertex_stream.h"
+#include "util/error.h"
+
+namespace fdtess {
+namespace {
+
+constexpr std::uint32_t kGlbMagic = 0x46546C67;      // "glTF"
+constexpr std::uint32_t kGlbVersion = 2;
+constexpr std::uint32_t kChunkJson = 0x4E4F534A;     // "JSON"
+constexpr std::uint32_t kChunkBin = 0x004E4942;      // "BIN\0"
+constexpr std::uint64_t kGlbHeaderBytes = 12, kChunkHeaderBytes = 8;
+constexpr int kFloat = 5126, kUnsignedShort = 5123, kUnsignedInt = 5125;
+constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
+constexpr int kTriangles = 4;
+// Index values glTF reserves (primitive restart): every index must be below them.
+constexpr std::uint64_t kMaxUint16Vertices = 0xFFFF, kMaxUint32Vertices = 0xFFFFFFFFull;
+
+std::uint64_t pad4(std::uint64_t n) { return (n + 3) & ~std::uint64_t{3}; }
+
+// One primitive: a range of faces welded by itself, with its two buffer views in one buffer.
+struct Part {
+  FaceRange faces;
+  std::uint64_t vertices = 0, indices = 0;
+  int index_bytes = 4;
+  std::size_t buffer = 0;
+  std::uint64_t vertex_view_bytes() const { return 24 * vertices; }
+  std::uint64_t index_view_bytes() const { return indices * static_cast<std::uint64_t>(index_bytes); }
+  std::uint64_t data_bytes() const { return vertex_view_bytes() + index_view_bytes(); }
+};
+
+Part make_part(const LatticeNumbering& numbering, std::size_t buffer) {
+  Part p;
+  p.faces = numbering.range();
+  p.vertices = numbering.vertex_count();
+  p.indices = 3 * numbering.triangle_count();
+  p.buffer = buffer;
+  if (p.vertices > kMaxUint32Vertices)
+    throw UsageError("the output has " + std::to_string(p.vertices) +
+                     " vertices, more than glTF's 32-bit indices can name: use a lower depth, or "
+                     ".obj");
+  p.index_bytes = p.vertices <= kMaxUint16Vertices ? 2 : 4;
+  return p;
+}
+
+// Appends every piece to `s` (one append each: no temporaries).
+template <class... Pieces>
+void append(std::string& s, const Pieces&... pieces) {
+  (s.append(pieces), ...);
+}
+
+std::string bounds_text(const std::array<float, 3>& v) {
+  std::string s;
+  append(s, "[", float_text_fixed_width(v[0]), ",", float_text_fixed_width(v[1]), ",",
+         float_text_fixed_width(v[2]), "]");
+  return s;
+}
+const std::string kBoundsPlaceholder = bounds_text({0, 0, 0});
+
+// The JSON up to and including `"buffers":[`; the caller writes the buffer objects. Where each
+// part's "max" and "min" arrays start is stored in `bounds_at` (2 per part), so they can be
+// filled in later: every number has a fixed width.
+std::string json_head(const std::vector<Part>& parts, const std::vector<Bounds>* bounds,
+                      std::vector<std::size_t>& bounds_at) {
+  using std::to_string;
+  std::string j;
+  append(j, "{\"asset\":{\"generator\":\"fdtess ", kVersion,
+         "\",\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0]}],"
+         "\"nodes\":[{\"mesh\":0}],\"meshes\":[{\"primitives\":[");
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    append(j, p ? "," : "", "{\"attributes\":{\"NORMAL\":", to_string(3 * p + 1),
+           ",\"POSITION\":", to_string(3 * p), "},\"indices\":", to_string(3 * p + 2),
+           ",\"mode\":", to_string(kTriangles), "}");
+  }
+  j += "]}],\"accessors\":[";
+  bounds_at.clear();
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    const Part& part = parts[p];
+    const std::string view = to_string(2 * p), count = to_string(part.vertices);
+    append(j, p ? "," : "", "{\"bufferView\":", view, ",\"byteOffset\":0,\"componentType\":",
+           to_string(kFloat), ",\"count\":", count, ",\"type\":\"VEC3\",\"max\":");
+    bounds_at.push_back(j.size());
+    j += bounds ? bounds_text((*bounds)[p].max) : kBoundsPlaceholder;
+    j += ",\"min\":";
+    bounds_at.push_back(j.size());
+    j += bounds ? bounds_text((*bounds)[p].min) : kBoundsPlaceholder;
+    append(j, "},{\"bufferView\":", view, ",\"byteOffset\":12,\"componentType\":",
+           to_string(kFloat), ",\"count\":", count, ",\"type\":\"VEC3\"}");
+    append(j, ",{\"bufferView\":", to_string(2 * p + 1), ",\"byteOffset\":0,\"componentType\":",
+           to_string(part.index_bytes == 2 ? kUnsignedShort : kUnsignedInt), ",\"count\":",
+           to_string(part.indices), ",\"type\":\"SCALAR\"}");
+  }
+  j += "],\"bufferViews\":[";
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    const Part& part = parts[p];
+    const std::string buffer = to_string(part.buffer);
+    append(j, p ? "," : "", "{\"buffer\":", buffer, ",\"byteOffset\":0,\"byteLength\":",
+           to_string(part.vertex_view_bytes()), ",\"byteStride\":24,\"target\":",
+           to_string(kArrayBuffer), "},{\"buffer\":", buffer, ",\"byteOffset\":",
+           to_string(part.vertex_view_bytes()), ",\"byteLength\":",
+           to_string(part.index_view_bytes()), ",\"target\":", to_string(kElementArrayBuffer),
+           "}");
+  }
+  j += "],\"buffers\":[";
+  return j;
+}
+
+// Where binary data goes: the file itself, or a base64 text inside it.
+class ByteStream {
+ public:
+  virtual ~ByteStream() = default;
+  virtual void write(const void* data, std::size_t bytes) = 0;
+};
+
+class FileStream : public ByteStream {
+ public:
+  explicit FileStream(OutputFile& out) : out_(out) {}
+  void write(const void* data, std::size_t bytes) override { out_.write(data, bytes); }
+
+ private:
+  OutputFile& out_;
+};
+
+// RFC 4648 base64, streamed: 3 bytes in, 4 characters out.
+class Base64Stream : public ByteStream {
+ public:
+  explicit Base64Stream(OutputFile& out) : out_(out) {}
+  void write(const void* data, std::size_t bytes) override {
+    const unsigned char* p = static_cast<const unsigned char*>(data);
+    for (std::size_t k = 0; k < bytes; ++k) {
+      carry_[held_++] = p[k];
+      if (held_ == 3) emit(3);
+    }
+  }
+  void finish() {
+    if (held_) emit(held_);
+  }
+  static std::uint64_t encoded_size(std::uint64_t bytes) { return 4 * ((bytes + 2) / 3); }
+
+ private:
+  void emit(int n) {
+    static constexpr char kAlphabet[] =
+        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    for (int k = n; k < 3; ++k) carry_[k] = 0;
+    const std::uint32_t v = (std::uint32_t(carry_[0]) << 16) | (std::uint32_t(carry_[1]) << 8) | carry_[2];
+    char text[4] = {kAlphabet[(v >> 18) & 63], kAlphabet[(v >> 12) & 63],
+                    n > 1 ? kAlphabet[(v >> 6) & 63] : '=', n > 2 ? kAlphabet[v & 63] : '='};
+    out_.write(text, 4);
+    held_ = 0;
+  }
+  OutputFile& out_;
+  unsigned char carry_[3] = {};
+  int held_ = 0;
+};
+
+// The vertex pass into a stream, as 24-byte records; finds the bounds on the way.
+class BinaryVertexWriter : public VertexWriter {
+ public:
+  explicit BinaryVertexWriter(ByteStream* out) : out_(out) {}
+  void vertices(std::span<const FloatVertex> run) override {
+    bounds.add(run);
+    if (!out_) return;
+    bytes_.resize(run.size() * sizeof(FloatVertex));
+    for (std::size_t k = 0; k < run.size(); ++k) store_vertex_le(bytes_.data() + 24 * k, run[k]);
+    out_->write(bytes_.data(), bytes_.size());
+  }
+  Bounds bounds;
+
+ private:
+  ByteStream* out_;  // null: bounds only
+  std::vector<unsigned char> bytes_;
+};
+
+// The index pass: two counter-clockwise triangles per lattice quad, (a, b, c) and (a, c, d).
+void write_indices(const LatticeNumbering& numbering, int index_bytes, ByteStream& out,
+                   const std::function<bool()>& cancelled) {
+  constexpr std::size_t kChunk = 1 << 16;
+  std::vector<unsigned char> chunk(kChunk + 6 * 4);
+  std::size_t used = 0;
+  auto put = [&](std::uint64_t v) {
+    if (index_bytes == 2)
+      store_le16(chunk.data() + used, static_cast<std::uint16_t>(v));
+    else
+      store_le32(chunk.data() + used, static_cast<std::uint32_t>(v));
+    used += static_cast<std::size_t>(index_bytes);
+  };
+  for_each_quad(numbering, cancelled, [&](std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t d) {
+    put(a), put(b), put(c), put(a), put(c), put(d);
+    if (used >= kChunk) {
+      out.write(chunk.data(), used);
+      used = 0;
+    }
+  });
+  out.write(chunk.data(), used);
+}
+
+Bounds bounds_pass(const Tessellator& tessellator, const LatticeNumbering& numbering,
+                   const std::function<bool()>& cancelled) {
+  BinaryVertexWriter bounds_only(nullptr);
+  run_vertex_pass(tessellator, numbering, bounds_only, cancelled);
+  return bounds_only.bounds;
+}
+
+void write_part_data(const Tessellator& tessellator, const LatticeNumbering& numbering,
+                     const Part& part, ByteStream& out, const std::function<bool()>& cancelled,
+                     Bounds& bounds) {
+  BinaryVertexWriter vertices(&out);
+  run_vertex_pass(tessellator, numbering, vertices, cancelled);
+  write_indices(numbering, part.index_bytes, out, cancelled);
+  bounds = vertices.bounds;
+}
+
+struct GlbLayout {
+  Part part;
+  std::string json;  // with placeholder bounds
+  std::vector<std::size_t> bounds_at;
+  std::uint64_t json_chunk = 0, bin_chunk = 0, total = 0;
+};
+
+std::string glb_buffers(std::uint64_t bin_chunk) {
+  std::string s;
+  append(s, "{\"byteLength\":", std::to_string(bin_chunk), "}]}");
+  return s;
+}
+
+GlbLayout glb_layout(const LatticeNumbering& numbering) {
+  GlbLayout l;
+  l.part = make_part(numbering, 0);
+  l.bin_chunk = pad4(l.part.data_bytes());
+  l.json = json_head({l.part}, nullptr, l.bounds_at);
+  l.json += glb_buffers(l.bin_chunk);
+  l.json_chunk = pad4(l.json.size());
+  l.total = kGlbHeaderBytes + 2 * kChunkHeaderBytes + l.json_chunk + l.bin_chunk;
+  return l;
+}
+
+void write_header_words(OutputFile& out, std::initializer_list<std::uint32_t> words) {
+  for (std::uint32_t w : words) {
+    unsigned char b[4];
+    store_le32(b, w);
+    out.write(b, 4);
+  }
+}
+
+}  // namespace
+
+std::uint64_t predicted_glb_bytes(const Tessellator& tessellator) {
+  return glb_layout(LatticeNumbering(tessellator.quad_mesh(), tessellator.lattice_size())).total;
+}
+
+WriteResult write_glb(const Tessellator& tessellator, const WriteOptions& options) {
+  const LatticeNumbering numbering(tessellator.quad_mesh(), tessellator.lattice_size());
+  GlbLayout l = glb_layout(numbering);
+  if (l.total > kMaxGlbBytes)
+    throw UsageError("the GLB would be " + std::to_string(l.total) +
+                     " bytes, past the format's 4 GiB limit: write .gltf (any size) or use a "
+                     "lower depth");
+  OutputFile out(options.path);
+  WriteResult result;
+  result.bounds_pass = !out.seekable();
+  std::vector<Bounds> first_pass;
+  if (result.bounds_pass) {
+    first_pass.push_back(bounds_pass(tessellator, numbering, options.cancelled));
+    std::vector<std::size_t> unused;
+    l.json = json_head({l.part}, &first_pass, unused);
+    l.json += glb_buffers(l.bin_chunk);
+  }
+  l.json.resize(l.json_chunk, ' ');
+
+  write_header_words(out, {kGlbMagic, kGlbVersion, static_cast<std::uint32_t>(l.total),
+                           static_cast<std::uint32_t>(l.json_chunk), kChunkJson});
+  out.write(l.json);
+  write_header_words(out, {static_cast<std::uint32_t>(l.bin_chunk), kChunkBin});
+  FileStream stream(out);
+  Bounds bounds;
+  write_part_data(tessellator, numbering, l.part, stream, options.cancelled, bounds);
+  static const char kZeros[4] = {};
+  out.write(kZeros, l.bin_chunk - l.part.data_bytes());
+
+  if (out.size() != l.total) throw std::logic_error("GLB size differs from its layout");
+  const std::uint64_t json_at = kGlbHeaderBytes + kChunkHeaderBytes;
+  if (result.bounds_pass) {
+    if (bounds.min != first_pass[0].min || bounds.max != first_pass[0].max)
+      throw std::logic_error("the two evaluation passes disagree on the bounds");
+  } else {
+    const std::string max = bounds_text(bounds.max), min = bounds_text(bounds.min);
+    out.patch(json_at + l.bounds_at[0], max.data(), max.size());
+    out.patch(json_at + l.bounds_at[1], min.data(), min.size());
+  }
+  out.commit();
+  result.vertices = l.part.vertices;
+  result.triangles = numbering.triangle_count();
+  result.bytes = l.total;
+  result.buffers = 1;
+  return result;
+}
+
+namespace {
+
+// NAME.bin, NAME-1.bin, ... beside the .gltf: the path to write and the URI to name it by.
+struct BinName {
+  std::string path, uri;
+};
+
+std::string percent_encode(const std::string& name) {
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  std::string s;
+  for (unsigned char c : name) {
+    const bool plain = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+                       c == '-' || c == '.' || c == '_' || c == '~';
+    if (plain) {
+      s += static_cast<char>(c);
+    } else {
+      s += '%';
+      s += kHex[c >> 4];
+      s += kHex[c & 15];
+    }
+  }
+  return s;
+}
+
+BinName bin_name(const std::string& gltf_path, std::size_t part) {
+  namespace fs = std::filesystem;
+  const fs::path path(gltf_path);
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  std::string name = ext == ".gltf" ? path.stem().string() : path.filename().string();
+  if (part) append(name, "-", std::to_string(part));
+  name += ".bin";
+  return {(path.parent_path() / name).string(), percent_encode(name)};
+}
+
+std::vector<FaceRange> gltf_parts(const Tessellator& tessellator, std::uint64_t max_bytes) {
+  return split_faces(tessellator.quad_mesh(), tessellator.lattice_size(),
+                     [max_bytes](std::uint64_t vertices, std::uint64_t triangles) {
+                       return 24 * vertices + 12 * triangles <= max_bytes;  // uint32 indices
+                     });
+}
+
+// Binary data in NAME.bin files; the JSON last, when the bounds are known.
+WriteResult write_gltf_external(const Tessellator& tessellator, const WriteOptions& options,
+                                const std::vector<FaceRange>& ranges, OutputFile& json_out) {
+  std::vector<Part> parts;
+  std::vector<Bounds> bounds(ranges.size());
+  std::vector<std::unique_ptr<OutputFile>> bins;
+  std::string buffers;
+  WriteResult result;
+  for (std::size_t p = 0; p < ranges.size(); ++p) {
+    const LatticeNumbering numbering(tessellator.quad_mesh(), tessellator.lattice_size(), ranges[p]);
+    parts.push_back(make_part(numbering, p));
+    const BinName name = bin_name(options.path, p);
+    bins.push_back(std::make_unique<OutputFile>(name.path));
+    FileStream stream(*bins.back());
+    write_part_data(tessellator, numbering, parts.back(), stream, options.cancelled, bounds[p]);
+    append(buffers, p ? "," : "", "{\"byteLength\":", std::to_string(parts.back().data_bytes()),
+           ",\"uri\":\"", name.uri, "\"}");
+    result.vertices += parts.back().vertices;
+    result.triangles += numbering.triangle_count();
+    result.bytes += bins.back()->size();
+  }
+  std::vector<std::size_t> unused;
+  std::string json = json_head(parts, &bounds, unused);
+  append(json, buffers, "]}\n");
+  json_out.write(json);
+  result.bytes += json_out.size();
+  for (auto& bin : bins) bin->commit();
+  json_out.commit();
+  return result;
+}
+
+// Everything in the one stream: the buffers as base64 data URIs at the end of the JSON.
+WriteResult write_gltf_embedded(const Tessellator& tessellator, const WriteOptions& options,
+                                const std::vector<FaceRange>& ranges, OutputFile& out) {
+  std::vector<Part> parts;
+  std::vector<Bounds> bounds;
+  const QuadMesh& quads = tessellator.quad_mesh();
+  const int n = tessellator.lattice_size();
+  for (std::size_t p = 0; p < ranges.size(); ++p) {
+    const LatticeNumbering numbering(quads, n, ranges[p]);
+    parts.push_back(make_part(numbering, p));
+    bounds.push_back(bounds_pass(tessellator, numbering, options.cancelled));
+  }
+  std::vector<std::size_t> unused;
+  out.write(json_head(parts, &bounds, unused));
+  WriteResult result;
+  result.bounds_pass = true;
+  for (std::size_t p = 0; p < ranges.size(); ++p) {
+    const LatticeNumbering numbering(quads, n, ranges[p]);
+    std::string buffer;
+    append(buffer, p ? "," : "", "{\"byteLength\":", std::to_string(parts[p].data_bytes()),
+           ",\"uri\":\"data:application/octet-stream;base64,");
+    out.write(buffer);
+    Base64Stream stream(out);
+    Bounds again;
+    write_part_data(tessellator, numbering, parts[p], stream, options.cancelled, again);
+    stream.finish();
+    if (again.min != bounds[p].min || again.max != bounds[p].max)
+      throw std::logic_error("the two evaluation passes disagree on the bounds");
+    out.write(std::string_view("\"}"));
+    result.vertices += parts[p].vertices;
+    result.triangles += numbering.triangle_count();
+  }
+  out.write(std::string_view("]}\n"));
+  result.bytes = out.size();
+  out.commit();
+  return result;
+}
+
+}  // namespace
+
+WriteResult write_gltf(const Tessellator& tessellator, const WriteOptions& options) {
+  const std::vector<FaceRange> ranges = gltf_parts(tessellator, options.max_buffer_bytes);
+  for (const FaceRange& r : ranges)  // the index-width check, before any work
+    make_part(LatticeNumbering(tessellator.quad_mesh(), tessellator.lattice_size(), r), 0);
+  OutputFile out(options.path);
+  WriteResult result = out.seekable() ? write_gltf_external(tessellator, options, ranges, out)
+                                      : write_gltf_embedded(tessellator, options, ranges, out);
+  result.buffers = ranges.size();
+  return result;
+}
+
+}  // namespace fdtess

@@ -1,0 +1,27 @@
+#pragma once
+// glTF 2.0 writers (Khronos glTF 2.0 specification: 3.6 buffers, buffer views and accessors,
+// 3.7.2 meshes, 4.4 the GLB container).
+//
+// One mesh of TRIANGLES with POSITION and NORMAL interleaved in one buffer view (byteStride 24,
+// so the vertex pass writes it in one go) and the indices in the buffer view after it: uint16
+// where every index fits below 65535 (the value glTF reserves), uint32 otherwise. POSITION
+// min/max are those of the float32 values written.
+//
+// GLB: one buffer, at most kMaxGlbBytes in all; the size is known from the topology, and a GLB
+// that would be larger is refused before any work. Bounds: patched into fixed-width fields at the
+// end on a seekable file, found by a first evaluation pass on a pipe or device.
+//
+// .gltf to a file: the JSON, and the binary data in NAME.bin beside it (NAME: the output's name
+// without .gltf). An output whose buffer would pass WriteOptions::max_buffer_bytes is cut into
+// parts by faces, each a primitive of the mesh with its own buffer NAME.bin, NAME-1.bin, ...;
+// the samples on a seam between parts are in both (each part is welded by itself).
+// .gltf to standard output or a device, where no file can go beside it: the buffers are embedded
+// as base64 data URIs, after a first pass for the bounds.
+#include "out/mesh_writer.h"
+
+namespace fdtess {
+
+WriteResult write_glb(const Tessellator& tessellator, const WriteOptions& options);
+WriteResult write_gltf(const Tessellator& tessellator, const WriteOptions& options);
+
+}  // namespace fdtess

@@ -1,0 +1,68 @@
+#pragma once
+// Writing a tessellation: the samples the tessellator emits go straight to the output, welded
+// by the lattice numbering (out/lattice_numbering.h), so that nothing proportional to the output
+// is held in memory. Each format's writer has its own file; this header is what callers use.
+//
+// Every writer makes two streaming passes over the topology: the vertex pass runs the
+// tessellator and writes each sample once, by its owner, in index order; the index pass writes
+// the faces by formula, evaluating nothing. Counts (and so headers) are known from the topology
+// before any evaluation. glTF's POSITION bounds are the exception: to a seekable file they are
+// patched into fixed-width fields at the end; to a pipe or device a first pass evaluates the
+// surface without storing it to find them, then the file is written. The bytes are the same
+// either way.
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "tess/tessellator.h"
+
+namespace fdtess {
+
+enum class OutputFormat { kGlb, kGltf, kObj, kPly };
+
+// "glb", "gltf", "obj" or "ply" in any case; throws UsageError otherwise.
+OutputFormat parse_output_format(const std::string& name);
+// The format named by the path's extension (any case), if it names one.
+std::optional<OutputFormat> output_format_from_path(const std::string& path);
+const char* output_format_name(OutputFormat format);
+
+// GLB stores its lengths in 32 bits (glTF 2.0, 4.4.3).
+inline constexpr std::uint64_t kMaxGlbBytes = 0xFFFFFFFFull;
+// Largest .bin buffer of a .gltf: 2 GiB is what readers that index buffers with 32-bit signed
+// offsets (and JavaScript's older ArrayBuffer limit) accept. A larger output is cut into parts,
+// each a primitive with its own buffer.
+inline constexpr std::uint64_t kMaxGltfBufferBytes = std::uint64_t{1} << 31;
+
+struct WriteOptions {
+  std::string path;  // "-" for standard output
+  OutputFormat format = OutputFormat::kGlb;
+  bool triangles = false;  // OBJ and PLY: two triangles per quad instead of the quad
+  std::uint64_t max_buffer_bytes = kMaxGltfBufferBytes;  // .gltf parts (tests use less)
+  std::function<bool()> cancelled;  // polled once per face; true stops with Interrupted
+};
+
+struct WriteResult {
+  std::uint64_t vertices = 0;   // welded samples written
+  std::uint64_t triangles = 0;  // 2 per lattice quad, whether written as quads or not
+  std::uint64_t bytes = 0;      // over every file written
+  std::size_t buffers = 0;      // glTF buffers (parts); 0 for OBJ and PLY
+  bool bounds_pass = false;     // the surface was evaluated once more to find the bounds first
+};
+
+// WriteOptions::cancelled said stop. Nothing is left behind.
+class Interrupted : public std::runtime_error {
+ public:
+  Interrupted() : std::runtime_error("interrupted") {}
+};
+
+// The size of a GLB of this tessellation, exact, from the topology alone.
+std::uint64_t predicted_glb_bytes(const Tessellator& tessellator);
+
+// Writes the tessellation. Throws UsageError before any work when the format cannot hold the
+// output (a GLB over kMaxGlbBytes, more vertices than 32-bit indices can name), OutputError when
+// the output cannot be written (the target is then untouched), Interrupted.
+WriteResult write_tessellation(const Tessellator& tessellator, const WriteOptions& options);
+
+}  // namespace fdtess

@@ -1,0 +1,12 @@
+#pragma once
+// Wavefront OBJ writer: `v` and `vn` lines, one pair per welded vertex (so vertex k and normal k
+// share the index), then one `f a//a b//b c//c d//d` line per lattice quad, counter-clockwise
+// like the control face, or two triangles per quad with WriteOptions::triangles. Numbers are
+// written with std::to_chars: the shortest text that reads back as the same float.
+#include "out/mesh_writer.h"
+
+namespace fdtess {
+
+WriteResult write_obj(const Tessellator& tessellator, const WriteOptions& options);
+
+}  // namespace fdtess

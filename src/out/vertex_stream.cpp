@@ -1,0 +1,99 @@
+#include "out/vertex_stream.h"
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace fdtess {
+namespace {
+
+// Vertices are handed on in runs of this many: a fixed buffer, whatever the depth.
+constexpr std::size_t kRunCapacity = 4096;
+
+FloatVertex to_float(const Vec3r& p, const Vec3r* n) {
+  FloatVertex v{{float(p.x), float(p.y), float(p.z)}, {0, 0, 1}};
+  // glTF requires unit normals; where the surface has no normal direction (a degenerate
+  // point, where the tessellator gives the zero vector) +Z stands in.
+  if (n && (n->x != 0 || n->y != 0 || n->z != 0)) {
+    v.normal[0] = float(n->x);
+    v.normal[1] = float(n->y);
+    v.normal[2] = float(n->z);
+  }
+  return v;
+}
+
+// Keeps the samples that the numbering says each face owns, in the order they come, which is
+// the index order.
+class OwnedSampleSink : public SampleSink {
+ public:
+  OwnedSampleSink(const LatticeNumbering& numbering, VertexWriter& out,
+                  const std::function<bool()>& cancelled)
+      : numbering_(numbering), out_(out), cancelled_(cancelled) {
+    run_.reserve(kRunCapacity);
+  }
+
+  void begin_face(std::uint32_t face, int size) override {
+    check_cancelled(cancelled_);
+    if (size != numbering_.size() || !numbering_.range().contains(face))
+      throw std::logic_error("tessellator and numbering disagree on face " + std::to_string(face));
+  }
+  void samples(const SampleSpan& s) override {
+    for (int k = 0; k < s.count; ++k) {
+      if (!numbering_.owns(s.face, s.first + k, s.row)) continue;
+      run_.push_back(to_float(s.positions[k], s.normals ? &s.normals[k] : nullptr));
+      if (run_.size() == kRunCapacity) flush();
+    }
+  }
+  void flush() {
+    if (run_.empty()) return;
+    out_.vertices(run_);
+    written_ += run_.size();
+    run_.clear();
+  }
+  std::uint64_t written() const { return written_; }
+
+ private:
+  const LatticeNumbering& numbering_;
+  VertexWriter& out_;
+  const std::function<bool()>& cancelled_;
+  std::vector<FloatVertex> run_;
+  std::uint64_t written_ = 0;
+};
+
+}  // namespace
+
+void Bounds::add(std::span<const FloatVertex> run) {
+  for (const FloatVertex& v : run) {
+    for (int a = 0; a < 3; ++a) {
+      min[a] = std::min(min[a], v.position[a]);
+      max[a] = std::max(max[a], v.position[a]);
+    }
+  }
+}
+
+void check_cancelled(const std::function<bool()>& cancelled) {
+  if (cancelled && cancelled()) throw Interrupted();
+}
+
+std::uint64_t run_vertex_pass(const Tessellator& tessellator, const LatticeNumbering& numbering,
+                              VertexWriter& out, const std::function<bool()>& cancelled) {
+  OwnedSampleSink sink(numbering, out, cancelled);
+  tessellator.run(sink, numbering.range().first, numbering.range().last);
+  sink.flush();
+  if (sink.written() != numbering.vertex_count())
+    throw std::logic_error("vertex pass wrote " + std::to_string(sink.written()) + " vertices, " +
+                           std::to_string(numbering.vertex_count()) + " expected");
+  return sink.written();
+}
+
+void store_vertex_le(unsigned char* p, const FloatVertex& v) {
+  const float* f[2] = {v.position, v.normal};
+  for (int a = 0; a < 6; ++a) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &f[a / 3][a % 3], 4);
+    store_le32(p + 4 * a, bits);
+  }
+}
+
+}  // namespace fdtess

@@ -1,0 +1,84 @@
+#pragma once
+// What every writer shares: the vertex pass (the tessellator's samples, filtered to those each
+// face owns, rounded to float32, in index order) and the index pass (the lattice quads of every
+// face, as global indices, by formula).
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "out/lattice_numbering.h"
+#include "out/mesh_writer.h"
+#include "tess/sample_sink.h"
+#include "tess/tessellator.h"
+
+namespace fdtess {
+
+// One output vertex as every binary format stores it: position then normal, 24 bytes.
+struct FloatVertex {
+  float position[3];
+  float normal[3];
+};
+static_assert(sizeof(FloatVertex) == 24);
+
+// Receives the vertices of the vertex pass, in index order, in runs.
+class VertexWriter {
+ public:
+  virtual ~VertexWriter() = default;
+  virtual void vertices(std::span<const FloatVertex> run) = 0;
+};
+
+// Exact bounds of float32 positions, as glTF's accessor min/max must be.
+struct Bounds {
+  std::array<float, 3> min{std::numeric_limits<float>::infinity(),
+                           std::numeric_limits<float>::infinity(),
+                           std::numeric_limits<float>::infinity()};
+  std::array<float, 3> max{-std::numeric_limits<float>::infinity(),
+                           -std::numeric_limits<float>::infinity(),
+                           -std::numeric_limits<float>::infinity()};
+  void add(std::span<const FloatVertex> run);
+};
+
+// Polls `cancelled` (which may be empty) and throws Interrupted when it says so.
+void check_cancelled(const std::function<bool()>& cancelled);
+
+// Runs the tessellator over the numbering's faces and hands the owned samples to `out`.
+// Returns the number of vertices written, which is numbering.vertex_count().
+std::uint64_t run_vertex_pass(const Tessellator& tessellator, const LatticeNumbering& numbering,
+                              VertexWriter& out, const std::function<bool()>& cancelled);
+
+// Calls quad(a, b, c, d) for every lattice quad of the numbering's faces, in face order, then
+// row-major: the corners (i, j), (i+1, j), (i+1, j+1), (i, j+1), counter-clockwise like the
+// face. Indices are relative to the numbering. Two rows of indices are kept, O(N).
+template <class Quad>
+void for_each_quad(const LatticeNumbering& numbering, const std::function<bool()>& cancelled,
+                   Quad&& quad) {
+  const int n = numbering.size();
+  std::vector<std::uint64_t> below(n + 1), above(n + 1);
+  const FaceRange range = numbering.range();
+  for (std::uint32_t f = range.first; f < range.last; ++f) {
+    check_cancelled(cancelled);
+    const LatticeNumbering::FaceIndices face(numbering, f);
+    for (int i = 0; i <= n; ++i) below[i] = face.index(i, 0);
+    for (int j = 0; j < n; ++j) {
+      for (int i = 0; i <= n; ++i) above[i] = face.index(i, j + 1);
+      for (int i = 0; i < n; ++i) quad(below[i], below[i + 1], above[i + 1], above[i]);
+      below.swap(above);
+    }
+  }
+}
+
+// Little-endian stores, whatever the host.
+inline void store_le32(unsigned char* p, std::uint32_t v) {
+  for (int k = 0; k < 4; ++k) p[k] = static_cast<unsigned char>(v >> (8 * k));
+}
+inline void store_le16(unsigned char* p, std::uint16_t v) {
+  p[0] = static_cast<unsigned char>(v);
+  p[1] = static_cast<unsigned char>(v >> 8);
+}
+// FloatVertex as 24 little-endian bytes.
+void store_vertex_le(unsigned char* p, const FloatVertex& v);
+
+}  // namespace fdtess
