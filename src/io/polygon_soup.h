@@ -48,6 +48,9 @@ struct PolygonSoup {
   // Where each face came from, for messages: a line number for OBJ, or "mesh M primitive P"
   // for glTF. One entry per face.
   std::vector<std::string> face_origin;
+  // Things the reader accepted but did not use, one line each, for the CLI to print as
+  // warnings (e.g. glTF POINTS primitives skipped, an OBJ tag fdtess does not implement).
+  std::vector<std::string> warnings;
   // The glTF node transforms are kept for a later stage, never applied silently here.
   std::size_t faces() const { return face_offsets.size() - 1; }
   std::size_t face_size(std::size_t f) const { return face_offsets[f + 1] - face_offsets[f]; }

@@ -1,0 +1,694 @@
+// Wavefront OBJ reader. The format is Wavefront's "Object Files (.obj)" (Advanced Visualizer
+// manual, appendix B), polygonal subset; the `t` tag syntax is OpenSubdiv's
+// (regression/common/shape_utils.cpp, Shape::tag::parseTag) and its meaning that of
+// regression/common/far_utils.h.
+//
+// Invariants of the result: every face has >= 3 distinct corners, every index is in range,
+// every position and texture coordinate is finite, and corner_uv is empty or has one entry per
+// corner. Positive indices may point forward (to elements defined later in the file); they are
+// checked once the whole file is read.
+#include "io/obj_reader.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <set>
+#include <span>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "util/error.h"
+
+namespace fdtess {
+namespace {
+
+// Input is read in chunks of this size; a line may span chunks.
+constexpr std::size_t kChunkBytes = std::size_t{1} << 16;
+// A longer line is taken for binary data, not OBJ. The longest real lines are n-gon faces,
+// and a face of a million corners still fits.
+constexpr std::size_t kMaxLineBytes = std::size_t{1} << 26;
+// Indices and counts are stored as uint32.
+constexpr std::int64_t kMaxElements = std::numeric_limits<std::uint32_t>::max();
+// Up to this many corners, a face is checked for a repeated vertex pair by pair; above it, by
+// sorting a copy.
+constexpr std::size_t kPairwiseRepeatCheck = 16;
+
+bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\v' || c == '\f' || c == '\r'; }
+
+// The name used for the input in messages: InputError prints "<stdin>" for an empty name.
+std::string message_name(const std::string& source) { return source == "-" ? "" : source; }
+
+// Splits a stream into physical lines ending at "\n", "\r\n" or a lone "\r", holding at most
+// one line and one chunk in memory.
+class LineReader {
+ public:
+  LineReader(std::istream& in, const std::string& file) : in_(in), file_(file) {}
+
+  // The next line without its end, valid until the next call; false at the end of input.
+  bool next(std::string_view& line);
+  std::size_t number() const { return number_; }
+
+ private:
+  bool fill();
+
+  std::istream& in_;
+  const std::string& file_;
+  std::vector<char> buf_;
+  std::size_t begin_ = 0, end_ = 0;  // the unread bytes are buf_[begin_, end_)
+  std::size_t number_ = 0;
+  bool eof_ = false;
+  bool skip_lf_ = false;  // the last line ended in '\r' at the end of the buffer
+};
+
+bool LineReader::next(std::string_view& line) {
+  std::size_t scanned = 0;  // bytes after begin_ known to hold no line end
+  for (;;) {
+    if (skip_lf_ && begin_ < end_) {
+      if (buf_[begin_] == '\n') ++begin_;
+      skip_lf_ = false;
+    }
+    const char* first = buf_.data() + begin_;
+    const char* last = buf_.data() + end_;
+    const char* stop =
+        std::find_if(first + scanned, last, [](char c) { return c == '\n' || c == '\r'; });
+    if (stop != last) {
+      line = std::string_view(first, static_cast<std::size_t>(stop - first));
+      begin_ = static_cast<std::size_t>(stop - buf_.data()) + 1;
+      if (*stop == '\r') {
+        if (begin_ == end_) skip_lf_ = true;
+        else if (buf_[begin_] == '\n') ++begin_;
+      }
+      ++number_;
+      return true;
+    }
+    scanned = static_cast<std::size_t>(last - first);
+    if (!fill()) {
+      if (scanned == 0) return false;
+      line = std::string_view(buf_.data() + begin_, scanned);  // a last line without an end
+      begin_ = end_;
+      ++number_;
+      return true;
+    }
+  }
+}
+
+// Appends a chunk after the unread bytes (moved to the front); false at the end of input.
+bool LineReader::fill() {
+  if (eof_) return false;
+  const std::size_t unread = end_ - begin_;
+  if (unread >= kMaxLineBytes) {
+    throw InputError(file_, "line " + std::to_string(number_ + 1),
+                     "line longer than 64 MiB: not an OBJ text file");
+  }
+  if (unread > 0) std::memmove(buf_.data(), buf_.data() + begin_, unread);
+  begin_ = 0;
+  end_ = unread;
+  buf_.resize(unread + kChunkBytes);
+  in_.read(buf_.data() + end_, static_cast<std::streamsize>(kChunkBytes));
+  const auto got = static_cast<std::size_t>(in_.gcount());
+  if (in_.bad()) throw InputError(file_, "line " + std::to_string(number_ + 1), "read error");
+  end_ += got;
+  if (!in_) eof_ = true;
+  return got > 0;
+}
+
+// The whitespace-separated fields of one line; a field starting with '#' ends the line.
+class Fields {
+ public:
+  explicit Fields(std::string_view line) : line_(line), rest_(line) {}
+
+  std::optional<std::string_view> next() {
+    std::size_t i = 0;
+    while (i < rest_.size() && is_blank(rest_[i])) ++i;
+    std::size_t j = i;
+    while (j < rest_.size() && !is_blank(rest_[j])) ++j;
+    const std::string_view field = rest_.substr(i, j - i);
+    rest_.remove_prefix(j);
+    if (field.empty() || field[0] == '#') {
+      rest_ = {};
+      return std::nullopt;
+    }
+    return field;
+  }
+  // 1-based column of a field returned by next(), for messages.
+  std::size_t column(std::string_view field) const {
+    return static_cast<std::size_t>(field.data() - line_.data()) + 1;
+  }
+
+ private:
+  std::string_view line_, rest_;
+};
+
+// A whole field as a decimal number, as strtod reads it but independent of the locale
+// (a leading '+' is allowed, "3.1+e2" is not a number). Infinities and NaN are returned.
+std::optional<double> parse_number(std::string_view s) {
+  if (s.size() > 1 && s[0] == '+' && s[1] != '-' && s[1] != '+') s.remove_prefix(1);
+  const char* end = s.data() + s.size();
+  double value = 0;
+  auto [stop, ec] = std::from_chars(s.data(), end, value, std::chars_format::general);
+  if (stop != end) return std::nullopt;
+  if (ec == std::errc::result_out_of_range) {
+    // Underflow gives a denormal or zero, overflow an infinity, as strtod does.
+    long double wide = 0;
+    auto [wide_stop, wide_ec] = std::from_chars(s.data(), end, wide, std::chars_format::general);
+    if (wide_stop != end || wide_ec != std::errc()) return std::nullopt;
+    if (std::fabs(wide) > std::numeric_limits<double>::max()) {
+      return wide > 0 ? std::numeric_limits<double>::infinity()
+                      : -std::numeric_limits<double>::infinity();
+    }
+    return static_cast<double>(wide);
+  }
+  if (ec != std::errc()) return std::nullopt;
+  return value;
+}
+
+std::optional<std::int64_t> parse_integer(std::string_view s) {
+  if (s.size() > 1 && s[0] == '+' && s[1] != '-' && s[1] != '+') s.remove_prefix(1);
+  std::int64_t value = 0;
+  auto [stop, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+  if (ec != std::errc() || stop != s.data() + s.size()) return std::nullopt;
+  return value;
+}
+
+// The kinds of element a face or tag refers to, for checking indices and naming them.
+enum class Ref { kVertex, kTexcoord, kNormal, kTagVertex, kTagFace };
+
+// An index past the elements read so far, checked when the whole file is read.
+struct PendingRef {
+  std::size_t line;
+  std::uint32_t index;  // 0-based
+  Ref kind;
+};
+
+// A parsed `t` line: name nint/nfloat/nstring, then the arguments.
+struct Tag {
+  std::string_view name;
+  std::vector<std::int64_t> ints;
+  std::vector<double> floats;
+  std::vector<std::string_view> strings;
+};
+
+class ObjParser {
+ public:
+  explicit ObjParser(const std::string& source) : file_(message_name(source)) {
+    soup_.source = source;
+  }
+  void parse_line(std::string_view line, std::size_t number);
+  PolygonSoup finish(std::size_t lines);
+
+ private:
+  [[noreturn]] void fail(const std::string& message) const {
+    throw InputError(file_, "line " + std::to_string(line_), message);
+  }
+  void warn(const std::string& message) {
+    soup_.warnings.push_back((file_.empty() ? "<stdin>" : file_) + ":line " +
+                             std::to_string(line_) + ": " + message);
+  }
+  void check_text(std::string_view line) const;
+  void parse_statement(std::string_view keyword, Fields& fields);
+  std::size_t read_numbers(Fields& fields, std::span<double> keep, std::size_t required,
+                           std::string_view statement) const;
+  void parse_face(Fields& fields);
+  void parse_corner(std::string_view field, std::size_t column);
+  std::uint32_t resolve(std::string_view text, Ref kind, std::size_t column);
+  void check_repeated_vertex() const;
+  void check_face_texcoords(std::size_t corners_with_uv);
+  Tag read_tag(Fields& fields) const;
+  void parse_tag(Fields& fields);
+  void apply_crease(const Tag& tag);
+  void apply_corner(const Tag& tag);
+  void apply_hole(const Tag& tag);
+  void apply_interpolate_boundary(const Tag& tag);
+  std::uint32_t tag_index(std::int64_t value, Ref kind);
+  std::size_t count_of(Ref kind) const;
+  std::string describe_pending(const PendingRef& ref) const;
+
+  std::string file_;
+  PolygonSoup soup_;
+  std::size_t line_ = 0;
+  std::size_t normals_ = 0;
+  std::vector<PendingRef> pending_;
+  std::vector<std::uint32_t> corners_, corner_uvs_;  // the face being read
+  std::optional<std::pair<bool, std::size_t>> uv_faces_;  // (faces have vt, line of the first)
+  std::set<std::string, std::less<>> warned_tags_;
+};
+
+// Rejects text no OBJ writer makes: control characters (binary data or UTF-16 text).
+void ObjParser::check_text(std::string_view line) const {
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const auto c = static_cast<unsigned char>(line[i]);
+    if ((c >= 0x20 && c != 0x7f) || is_blank(line[i])) continue;
+    if (c == 0) {
+      fail("NUL byte at column " + std::to_string(i + 1) +
+           ": not a text file (binary data, or UTF-16 text, which is not supported)");
+    }
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02x", c);
+    fail("control character " + std::string(hex) + " at column " + std::to_string(i + 1) +
+         ": not an OBJ text file");
+  }
+}
+
+void ObjParser::parse_line(std::string_view line, std::size_t number) {
+  line_ = number;
+  if (number == 1) {
+    if (line.starts_with("\xFE\xFF") || line.starts_with("\xFF\xFE")) {
+      fail("the file is UTF-16 text, which is not supported: convert it to UTF-8");
+    }
+    if (line.starts_with("\xEF\xBB\xBF")) line.remove_prefix(3);  // UTF-8 byte order mark
+  }
+  check_text(line);
+  Fields fields(line);
+  if (auto keyword = fields.next()) parse_statement(*keyword, fields);
+}
+
+bool is_ignored_statement(std::string_view k) {
+  static constexpr std::string_view kIgnored[] = {
+      "o",      "g",    "s",        "usemtl",  "mtllib",     "l",          "p",
+      "vp",     "mg",   "lod",      "bevel",   "c_interp",   "d_interp",   "maplib",
+      "usemap", "shadow_obj", "trace_obj"};
+  return std::find(std::begin(kIgnored), std::end(kIgnored), k) != std::end(kIgnored);
+}
+
+bool is_free_form_statement(std::string_view k) {
+  static constexpr std::string_view kFreeForm[] = {
+      "cstype", "deg", "bmat",  "step", "curv", "curv2", "surf",  "parm", "trim",
+      "hole",   "scrv", "sp",   "end",  "con",  "ctech", "stech", "call", "csh"};
+  return std::find(std::begin(kFreeForm), std::end(kFreeForm), k) != std::end(kFreeForm);
+}
+
+void ObjParser::parse_statement(std::string_view keyword, Fields& fields) {
+  if (keyword == "v") {
+    if (soup_.positions.size() >= kMaxElements) fail("more vertices than fdtess can index");
+    Vec3d p{};
+    read_numbers(fields, p, 3, keyword);
+    soup_.positions.push_back(p);
+  } else if (keyword == "vt") {
+    if (soup_.uvs.size() >= kMaxElements) fail("more vt lines than fdtess can index");
+    Vec2d uv{};
+    read_numbers(fields, uv, 1, keyword);  // v defaults to 0
+    soup_.uvs.push_back(uv);
+  } else if (keyword == "vn") {
+    read_numbers(fields, {}, 3, keyword);
+    ++normals_;
+  } else if (keyword == "f" || keyword == "fo") {
+    parse_face(fields);
+  } else if (keyword == "t") {
+    parse_tag(fields);
+  } else if (is_free_form_statement(keyword)) {
+    fail("free-form geometry ('" + std::string(keyword) + "') is not supported");
+  } else if (!is_ignored_statement(keyword)) {
+    fail("unknown statement '" + std::string(keyword.substr(0, 40)) + "'");
+  }
+}
+
+// Reads the remaining fields, all of which must be numbers. The first keep.size() are stored
+// and must be finite; at least `required` must be present.
+std::size_t ObjParser::read_numbers(Fields& fields, std::span<double> keep, std::size_t required,
+                                    std::string_view statement) const {
+  std::size_t count = 0;
+  while (auto field = fields.next()) {
+    auto where = [&] {
+      return "column " + std::to_string(fields.column(*field)) + ": '" +
+             std::string(field->substr(0, 40)) + "'";
+    };
+    const std::optional<double> value = parse_number(*field);
+    if (!value) fail(where() + " is not a number");
+    if (count < keep.size()) {
+      if (!std::isfinite(*value)) fail(where() + " is not a finite number");
+      keep[count] = *value;
+    }
+    ++count;
+  }
+  if (count < required) {
+    fail("'" + std::string(statement) + "' needs at least " + std::to_string(required) +
+         " numbers, found " + std::to_string(count));
+  }
+  return count;
+}
+
+void ObjParser::parse_face(Fields& fields) {
+  corners_.clear();
+  corner_uvs_.clear();
+  while (auto field = fields.next()) parse_corner(*field, fields.column(*field));
+  if (corners_.size() < 3) {
+    fail("a face needs at least 3 corners, this one has " + std::to_string(corners_.size()));
+  }
+  check_repeated_vertex();
+  check_face_texcoords(corner_uvs_.size());
+  if (soup_.faces() >= kMaxElements ||
+      soup_.face_vertices.size() + corners_.size() > static_cast<std::size_t>(kMaxElements)) {
+    fail("more faces or face corners than fdtess can index");
+  }
+  soup_.face_vertices.insert(soup_.face_vertices.end(), corners_.begin(), corners_.end());
+  soup_.face_offsets.push_back(static_cast<std::uint32_t>(soup_.face_vertices.size()));
+  soup_.corner_uv.insert(soup_.corner_uv.end(), corner_uvs_.begin(), corner_uvs_.end());
+  soup_.face_origin.push_back("line " + std::to_string(line_));
+}
+
+// One corner: v, v/vt, v//vn or v/vt/vn.
+void ObjParser::parse_corner(std::string_view field, std::size_t column) {
+  const std::size_t slash1 = field.find('/');
+  const std::size_t slash2 = slash1 == field.npos ? field.npos : field.find('/', slash1 + 1);
+  if (slash2 != field.npos && field.find('/', slash2 + 1) != field.npos) {
+    fail("column " + std::to_string(column) + ": '" + std::string(field.substr(0, 40)) +
+         "' is not a face corner (v, v/vt, v//vn or v/vt/vn)");
+  }
+  corners_.push_back(resolve(field.substr(0, slash1), Ref::kVertex, column));
+  if (slash1 == field.npos) return;
+  const std::string_view vt = field.substr(slash1 + 1, slash2 - slash1 - 1);
+  if (!vt.empty()) corner_uvs_.push_back(resolve(vt, Ref::kTexcoord, column));
+  if (slash2 != field.npos && slash2 + 1 < field.size()) {
+    resolve(field.substr(slash2 + 1), Ref::kNormal, column);
+  }
+}
+
+const char* ref_name(Ref kind) {
+  switch (kind) {
+    case Ref::kVertex: return "vertex";
+    case Ref::kTexcoord: return "texture coordinate";
+    case Ref::kNormal: return "normal";
+    default: return "element";
+  }
+}
+
+// An OBJ index (1-based, or negative: relative to the elements read so far) as 0-based.
+std::uint32_t ObjParser::resolve(std::string_view text, Ref kind, std::size_t column) {
+  auto where = [column] { return "column " + std::to_string(column) + ": "; };
+  const std::optional<std::int64_t> value = parse_integer(text);
+  if (!value) {
+    fail(where() + "'" + std::string(text.substr(0, 40)) + "' is not a " + ref_name(kind) +
+         " index");
+  }
+  const auto read_so_far = static_cast<std::int64_t>(count_of(kind));
+  if (*value == 0) fail(where() + ref_name(kind) + " index 0 is invalid (OBJ indices start at 1)");
+  if (*value < 0) {
+    if (-*value > read_so_far) {
+      fail(where() + "relative " + ref_name(kind) + " index " + std::to_string(*value) +
+           " reaches before the first one (" + std::to_string(read_so_far) + " read so far)");
+    }
+    return static_cast<std::uint32_t>(read_so_far + *value);
+  }
+  if (*value > kMaxElements) {
+    fail(where() + ref_name(kind) + " index " + std::to_string(*value) + " is too large");
+  }
+  const auto index = static_cast<std::uint32_t>(*value - 1);
+  if (*value > read_so_far) pending_.push_back({line_, index, kind});
+  return index;
+}
+
+void ObjParser::check_repeated_vertex() const {
+  std::optional<std::uint32_t> repeated;
+  if (corners_.size() <= kPairwiseRepeatCheck) {
+    for (std::size_t i = 0; i < corners_.size() && !repeated; ++i) {
+      for (std::size_t j = i + 1; j < corners_.size(); ++j) {
+        if (corners_[i] == corners_[j]) repeated = corners_[i];
+      }
+    }
+  } else {
+    std::vector<std::uint32_t> sorted = corners_;
+    std::sort(sorted.begin(), sorted.end());
+    auto it = std::adjacent_find(sorted.begin(), sorted.end());
+    if (it != sorted.end()) repeated = *it;
+  }
+  if (repeated) {
+    fail("the face uses vertex " + std::to_string(*repeated + 1) +
+         " more than once; a degenerate face cannot be subdivided");
+  }
+}
+
+// Texture coordinates must be on every corner of every face, or on none.
+void ObjParser::check_face_texcoords(std::size_t corners_with_uv) {
+  if (corners_with_uv != 0 && corners_with_uv != corners_.size()) {
+    fail("only some corners of the face have a texture coordinate");
+  }
+  const bool has_uv = corners_with_uv != 0;
+  if (!uv_faces_) {
+    uv_faces_ = {has_uv, line_};
+  } else if (uv_faces_->first != has_uv) {
+    fail(std::string("the face ") + (has_uv ? "has" : "has no") +
+         " texture coordinates but the face on line " + std::to_string(uv_faces_->second) +
+         (has_uv ? " has none" : " has them") + "; vt must be used by all faces or none");
+  }
+}
+
+std::size_t ObjParser::count_of(Ref kind) const {
+  switch (kind) {
+    case Ref::kVertex:
+    case Ref::kTagVertex: return soup_.positions.size();
+    case Ref::kTexcoord: return soup_.uvs.size();
+    case Ref::kNormal: return normals_;
+    case Ref::kTagFace: return soup_.faces();
+  }
+  return 0;
+}
+
+// Reads `name nint/nfloat/nstring` and exactly that many arguments.
+Tag ObjParser::read_tag(Fields& fields) const {
+  Tag tag;
+  const auto name = fields.next();
+  const auto counts = fields.next();
+  if (!name || !counts) fail("'t' needs a tag name and its argument counts nint/nfloat/nstring");
+  tag.name = *name;
+  std::int64_t n[3] = {-1, -1, -1};
+  std::string_view rest = *counts;
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t slash = i < 2 ? rest.find('/') : rest.size();
+    if (slash == rest.npos) break;
+    n[i] = parse_integer(rest.substr(0, slash)).value_or(-1);
+    rest.remove_prefix(std::min(rest.size(), slash + 1));
+  }
+  if (n[0] < 0 || n[1] < 0 || n[2] < 0) {
+    fail("column " + std::to_string(fields.column(*counts)) + ": '" +
+         std::string(counts->substr(0, 40)) + "' is not a tag's argument counts nint/nfloat/nstring");
+  }
+  const std::string prefix = "t " + std::string(tag.name) + ": ";
+  for (std::int64_t k = 0; k < n[0] + n[1] + n[2]; ++k) {
+    const auto field = fields.next();
+    if (!field) {
+      fail(prefix + "the line ends after " + std::to_string(k) + " of the " +
+           std::to_string(n[0] + n[1] + n[2]) + " arguments its counts declare");
+    }
+    auto where = [&] {
+      return "column " + std::to_string(fields.column(*field)) + ": '" +
+             std::string(field->substr(0, 40)) + "'";
+    };
+    if (k < n[0]) {
+      const auto value = parse_integer(*field);
+      if (!value) fail(prefix + where() + " is not an integer");
+      tag.ints.push_back(*value);
+    } else if (k < n[0] + n[1]) {
+      const auto value = parse_number(*field);
+      if (!value || !std::isfinite(*value)) fail(prefix + where() + " is not a finite number");
+      tag.floats.push_back(*value);
+    } else {
+      tag.strings.push_back(*field);
+    }
+  }
+  if (const auto extra = fields.next()) {
+    fail(prefix + "column " + std::to_string(fields.column(*extra)) +
+         ": more arguments than its counts declare");
+  }
+  return tag;
+}
+
+void ObjParser::parse_tag(Fields& fields) {
+  Fields peek = fields;
+  const auto name = peek.next();
+  static constexpr std::string_view kKnown[] = {"crease", "corner", "hole",
+                                                "interpolateboundary", "creasemethod"};
+  if (name && std::find(std::begin(kKnown), std::end(kKnown), *name) == std::end(kKnown)) {
+    if (warned_tags_.insert(std::string(*name)).second) {
+      warn("tag '" + std::string(name->substr(0, 40)) + "' is not supported and was ignored");
+    }
+    return;
+  }
+  const Tag tag = read_tag(fields);
+  if (tag.name == "crease") {
+    apply_crease(tag);
+  } else if (tag.name == "corner") {
+    apply_corner(tag);
+  } else if (tag.name == "hole") {
+    apply_hole(tag);
+  } else if (tag.name == "interpolateboundary") {
+    apply_interpolate_boundary(tag);
+  } else {
+    if (tag.strings.size() != 1 || !tag.ints.empty() || !tag.floats.empty()) {
+      fail("t creasemethod takes one string (0/0/1)");
+    }
+    if (tag.strings[0] != "normal" && tag.strings[0] != "chaikin") {
+      fail("t creasemethod must be 'normal' or 'chaikin', not '" +
+           std::string(tag.strings[0].substr(0, 40)) + "'");
+    }
+    soup_.crease_method = std::string(tag.strings[0]);
+  }
+}
+
+// A sharpness as OpenSubdiv takes it: negative values mean smooth (far_utils.h clamps at 0).
+float sharpness(double value) {
+  return static_cast<float>(std::clamp(value, 0.0, double{std::numeric_limits<float>::max()}));
+}
+
+// `t crease 2k/1/0 v0 v1 ... s` (one sharpness for all pairs) or `2k/k/0` (one per pair).
+void ObjParser::apply_crease(const Tag& tag) {
+  const std::size_t pairs = tag.ints.size() / 2;
+  if (tag.ints.empty() || tag.ints.size() % 2 != 0 || !tag.strings.empty()) {
+    fail("t crease needs vertex pairs: an even number of integers and no strings");
+  }
+  if (tag.floats.size() != 1 && tag.floats.size() != pairs) {
+    fail("t crease needs one sharpness for all its pairs or one per pair, not " +
+         std::to_string(tag.floats.size()) + " for " + std::to_string(pairs));
+  }
+  for (std::size_t i = 0; i < pairs; ++i) {
+    CreaseTag crease;
+    crease.v0 = tag_index(tag.ints[2 * i], Ref::kTagVertex);
+    crease.v1 = tag_index(tag.ints[2 * i + 1], Ref::kTagVertex);
+    if (crease.v0 == crease.v1) {
+      fail("t crease: pair " + std::to_string(i + 1) + " joins vertex " +
+           std::to_string(crease.v0) + " to itself");
+    }
+    crease.sharpness = sharpness(tag.floats[tag.floats.size() == 1 ? 0 : i]);
+    soup_.creases.push_back(crease);
+  }
+}
+
+// `t corner k/1/0 v...` (one sharpness for all) or `k/k/0` (one per vertex).
+void ObjParser::apply_corner(const Tag& tag) {
+  if (tag.ints.empty() || !tag.strings.empty() ||
+      (tag.floats.size() != 1 && tag.floats.size() != tag.ints.size())) {
+    fail("t corner needs vertices and one sharpness for all of them or one per vertex");
+  }
+  for (std::size_t i = 0; i < tag.ints.size(); ++i) {
+    CornerTag corner;
+    corner.vertex = tag_index(tag.ints[i], Ref::kTagVertex);
+    corner.sharpness = sharpness(tag.floats[tag.floats.size() == 1 ? 0 : i]);
+    soup_.corners.push_back(corner);
+  }
+}
+
+void ObjParser::apply_hole(const Tag& tag) {
+  if (tag.ints.empty() || !tag.floats.empty() || !tag.strings.empty()) {
+    fail("t hole takes face indices only (k/0/0)");
+  }
+  for (std::int64_t face : tag.ints) soup_.holes.push_back(tag_index(face, Ref::kTagFace));
+}
+
+void ObjParser::apply_interpolate_boundary(const Tag& tag) {
+  if (tag.ints.size() != 1 || !tag.floats.empty() || !tag.strings.empty()) {
+    fail("t interpolateboundary takes one integer (1/0/0)");
+  }
+  switch (tag.ints[0]) {
+    case 0:
+      warn("t interpolateboundary 0 (no boundary interpolation) is not supported; ignored");
+      break;
+    case 1: soup_.boundary_tag = BoundaryMode::kEdgeAndCorner; break;
+    case 2: soup_.boundary_tag = BoundaryMode::kEdgeOnly; break;
+    default:
+      fail("t interpolateboundary must be 0, 1 or 2, not " + std::to_string(tag.ints[0]));
+  }
+}
+
+// A tag's 0-based vertex or face index; one past the elements read so far is checked later.
+std::uint32_t ObjParser::tag_index(std::int64_t value, Ref kind) {
+  const char* what = kind == Ref::kTagFace ? "face" : "vertex";
+  if (value < 0) fail(std::string("tag ") + what + " index " + std::to_string(value) + " is negative");
+  if (value >= kMaxElements) fail(std::string("tag ") + what + " index is too large");
+  const auto index = static_cast<std::uint32_t>(value);
+  if (index >= count_of(kind)) pending_.push_back({line_, index, kind});
+  return index;
+}
+
+std::string ObjParser::describe_pending(const PendingRef& ref) const {
+  const std::string count = std::to_string(count_of(ref.kind));
+  switch (ref.kind) {
+    case Ref::kTagVertex:
+      return "tag vertex " + std::to_string(ref.index) + " is past the " + count +
+             " vertices of the file (tag indices start at 0)";
+    case Ref::kTagFace:
+      return "tag face " + std::to_string(ref.index) + " is past the " + count +
+             " faces of the file (tag indices start at 0)";
+    case Ref::kTexcoord:
+      if (soup_.uvs.empty()) return "the face uses texture coordinates but the file has no vt lines";
+      return "texture coordinate index " + std::to_string(ref.index + 1) + " is past the " +
+             count + " vt lines of the file";
+    case Ref::kNormal:
+      if (normals_ == 0) return "the face uses normals but the file has no vn lines";
+      return "normal index " + std::to_string(ref.index + 1) + " is past the " + count +
+             " vn lines of the file";
+    case Ref::kVertex: break;
+  }
+  return "vertex index " + std::to_string(ref.index + 1) + " is past the " + count +
+         " vertices of the file";
+}
+
+PolygonSoup ObjParser::finish(std::size_t lines) {
+  for (const PendingRef& ref : pending_) {
+    if (ref.index >= count_of(ref.kind)) {
+      throw InputError(file_, "line " + std::to_string(ref.line), describe_pending(ref));
+    }
+  }
+  if (soup_.faces() == 0) {
+    throw InputError(file_, "",
+                     lines == 0 ? "no faces: the file is empty"
+                                : "no faces (" + std::to_string(lines) + " lines, " +
+                                      std::to_string(soup_.positions.size()) + " vertices)");
+  }
+  if (soup_.corner_uv.empty()) soup_.uvs.clear();  // vt lines no face uses
+  return std::move(soup_);
+}
+
+// True when a line's last non-blank character is a continuation backslash.
+bool continues(std::string_view line) {
+  while (!line.empty() && is_blank(line.back())) line.remove_suffix(1);
+  return !line.empty() && line.back() == '\\';
+}
+
+void drop_continuation(std::string& line) {
+  while (!line.empty() && is_blank(line.back())) line.pop_back();
+  line.back() = ' ';  // the backslash separates fields like a space
+}
+
+}  // namespace
+
+PolygonSoup read_obj(std::istream& in, const std::string& source_name) {
+  const std::string file = message_name(source_name);
+  LineReader reader(in, file);
+  ObjParser parser(source_name);
+  std::string joined;
+  std::string_view line;
+  while (reader.next(line)) {
+    const std::size_t number = reader.number();
+    if (continues(line) && Fields(line).next().has_value()) {
+      joined.assign(line);
+      drop_continuation(joined);
+      while (reader.next(line)) {
+        joined.append(line);
+        if (!continues(line)) break;
+        drop_continuation(joined);
+      }
+      line = joined;
+    }
+    parser.parse_line(line, number);
+  }
+  return parser.finish(reader.number());
+}
+
+PolygonSoup read_obj_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path, "", std::string("cannot open: ") + std::strerror(EISDIR));
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
+  return read_obj(in, path);
+}
+
+}  // namespace fdtess
