@@ -6,6 +6,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
 
 #include "commands.h"
 #include "io/read_input.h"
@@ -152,6 +153,8 @@ std::optional<InputFormat> forced_format(const std::string& name) {
 
 int run_info(const InfoOptions& options) {
   PolygonSoup soup = read_input(options.input, forced_format(options.input_format));
+  for (const std::string& warning : soup.warnings)
+    std::cerr << "fdtess: warning: " << warning << "\n";
   TopologyOptions topology_options;
   topology_options.boundary = options.boundary;
   topology_options.depth = options.depth;
@@ -159,7 +162,7 @@ int run_info(const InfoOptions& options) {
   const SoupTopology analysis = analyse_soup_topology(soup);
   TopologyReport report;
   if (analysis.manifold()) {
-    const ControlMesh mesh = build_control_mesh(soup);
+    const ControlMesh mesh = build_control_mesh(std::move(soup));
     report = report_topology(mesh, topology_options);
   } else {
     report = report_soup_topology(soup, analysis, topology_options);

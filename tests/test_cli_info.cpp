@@ -172,6 +172,15 @@ TEST(CliInfo, RepairsAreListed) {
             "reversed line 9 to agree with the orientation of its neighbours");
 }
 
+TEST(CliInfo, ReaderWarningsGoToStandardErrorAndInfoStillReports) {
+  // catmark_smoothtris0 has a `t smoothtriangles` tag, which the reader ignores with a warning.
+  const RunResult r = fdtess("info --json " + arg("tests/data/mesh/catmark_smoothtris0.obj"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.rfind("fdtess: warning: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("smoothtriangles"), std::string::npos) << r.err;
+  EXPECT_EQ(json::parse(r.out)["faces"], 80);
+}
+
 TEST(CliInfo, AMissingFileIsOneErrorLineAndExit1) {
   const RunResult r = fdtess("info " + arg("tests/data/mesh/no_such_file.obj"));
   EXPECT_EQ(r.exit_code, 1);
