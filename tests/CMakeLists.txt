@@ -14,5 +14,11 @@ target_compile_definitions(fdtess_tests PRIVATE
   FDTESS_BINARY="$<TARGET_FILE:fdtess>")
 add_dependencies(fdtess_tests fdtess)
 
+# The heap-counting test replaces the global operator new, so it gets a binary of its own.
+add_executable(fdtess_memory_tests memory/test_tessellator_memory.cpp)
+target_link_libraries(fdtess_memory_tests PRIVATE fdtess_core GTest::gtest GTest::gtest_main)
+target_compile_definitions(fdtess_memory_tests PRIVATE FDTESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 include(GoogleTest)
 gtest_discover_tests(fdtess_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+gtest_discover_tests(fdtess_memory_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -1,6 +1,8 @@
 // The tessellator's heap use does not grow with the depth: every allocation it makes while
-// tessellating is counted (this binary replaces the global operator new), and the peak above
-// the starting point is the same at depth 2 and depth 10.
+// tessellating is counted, and the peak above the starting point is the same at depth 2 and
+// depth 10. This file is a test binary of its own (fdtess_memory_tests) because it replaces the
+// global operator new and delete, every variant that a sanitizer runtime would otherwise mix
+// with ours.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -8,7 +10,7 @@
 #include <cstdlib>
 #include <new>
 
-#include "tess_test_support.h"
+#include "../tess_test_support.h"
 
 namespace {
 std::atomic<long long> g_live_bytes{0};
@@ -26,20 +28,37 @@ void note_allocation(std::size_t n) {
 }
 }  // namespace
 
-void* operator new(std::size_t n) {
+namespace {
+void* counted_allocate(std::size_t n) noexcept {
   auto* block = static_cast<unsigned char*>(std::malloc(n + kHeader));
-  if (!block) throw std::bad_alloc();
+  if (!block) return nullptr;
   *reinterpret_cast<std::size_t*>(block) = n;
   note_allocation(n);
   return block + kHeader;
 }
-void operator delete(void* p) noexcept {
+void counted_free(void* p) noexcept {
   if (!p) return;
   unsigned char* block = static_cast<unsigned char*>(p) - kHeader;
   g_live_bytes -= static_cast<long long>(*reinterpret_cast<std::size_t*>(block));
   std::free(block);
 }
-void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
+void* counted_allocate_or_throw(std::size_t n) {
+  void* p = counted_allocate(n);
+  if (!p) throw std::bad_alloc();
+  return p;
+}
+}  // namespace
+
+void* operator new(std::size_t n) { return counted_allocate_or_throw(n); }
+void* operator new[](std::size_t n) { return counted_allocate_or_throw(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return counted_allocate(n); }
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return counted_allocate(n); }
+void operator delete(void* p) noexcept { counted_free(p); }
+void operator delete[](void* p) noexcept { counted_free(p); }
+void operator delete(void* p, std::size_t) noexcept { counted_free(p); }
+void operator delete[](void* p, std::size_t) noexcept { counted_free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { counted_free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { counted_free(p); }
 
 namespace fdtess::testing {
 namespace {
