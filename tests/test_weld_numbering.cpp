@@ -2,6 +2,7 @@
 // samples numbered consecutively in emission order, shared samples found through their owner.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <map>
 #include <set>
 #include <sstream>
@@ -10,6 +11,7 @@
 
 #include "io/obj_reader.h"
 #include "out/lattice_numbering.h"
+#include "out/vertex_stream.h"
 #include "tess_test_support.h"
 
 namespace fdtess {
@@ -164,6 +166,48 @@ TEST(WeldNumbering, SplitRangesHaveTheCountsOfTheirOwnNumbering) {
   }
   EXPECT_EQ(next, t.faces());
   EXPECT_EQ(triangles, 2ull * t.faces() * n * n);
+}
+
+class KeepVertices : public VertexWriter {
+ public:
+  void vertices(std::span<const FloatVertex> run) override { all.insert(all.end(), run.begin(), run.end()); }
+  std::vector<FloatVertex> all;
+};
+
+bool same(const FloatVertex& a, const FloatVertex& b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+// Each part's vertex buffer holds, for every sample its faces use, the very value the whole
+// mesh's buffer has: seam samples come from their owner, so parts meet without cracks.
+TEST(WeldNumbering, PartsShareTheirSeamSamplesBitForBit) {
+  for (const char* mesh : {"data/torus_4x4.obj", "data/tri_ngon.obj", "data/open_grid.obj"}) {
+    SCOPED_TRACE(mesh);
+    const ControlMesh control = load_mesh(mesh);
+    const Tessellator t(control, {3, BoundaryMode::kEdgeAndCorner, true});
+    const int n = t.lattice_size();
+    const LatticeNumbering whole(t.quad_mesh(), n);
+    KeepVertices all;
+    EXPECT_EQ(run_vertex_pass(t, whole, all, {}), whole.vertex_count());
+    const std::vector<FaceRange> ranges =
+        split_faces(t.quad_mesh(), n, [](std::uint64_t v, std::uint64_t) { return v <= 150; });
+    ASSERT_GT(ranges.size(), 2u);
+    std::size_t imported = 0;
+    for (const FaceRange& r : ranges) {
+      const LatticeNumbering part(t.quad_mesh(), n, r);
+      KeepVertices kept;
+      EXPECT_EQ(run_vertex_pass(t, part, kept, {}), part.vertex_count());
+      imported += part.imports().size();
+      for (std::uint32_t f = r.first; f < r.last; ++f) {
+        const LatticeNumbering::FaceIndices in_part(part, f), in_whole(whole, f);
+        for (int j = 0; j <= n; ++j)
+          for (int i = 0; i <= n; ++i)
+            ASSERT_TRUE(same(kept.all.at(in_part.index(i, j)), all.all.at(in_whole.index(i, j))))
+                << "face " << f << " (" << i << ", " << j << ")";
+      }
+    }
+    EXPECT_GT(imported, 0u);
+  }
 }
 
 }  // namespace

@@ -14,7 +14,7 @@
 // .gltf to a file: the JSON, and the binary data in NAME.bin beside it (NAME: the output's name
 // without .gltf). An output whose buffer would pass WriteOptions::max_buffer_bytes is cut into
 // parts by faces, each a primitive of the mesh with its own buffer NAME.bin, NAME-1.bin, ...;
-// the samples on a seam between parts are in both (each part is welded by itself).
+// the samples on a seam between parts are in both, with the same values (their owner's).
 // .gltf to standard output or a device, where no file can go beside it: the buffers are embedded
 // as base64 data URIs, after a first pass for the bounds.
 #include "out/mesh_writer.h"

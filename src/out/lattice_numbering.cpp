@@ -1,5 +1,7 @@
 #include "out/lattice_numbering.h"
 
+#include <algorithm>
+#include <bit>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -9,27 +11,64 @@ namespace {
 
 constexpr std::uint32_t kNoFace = std::numeric_limits<std::uint32_t>::max();
 
-constexpr std::uint8_t corner_bit(int k) { return std::uint8_t(1u << k); }
-constexpr std::uint8_t edge_bit(int k) { return std::uint8_t(1u << (4 + k)); }
-
 void corner_point(int k, int n, int& i, int& j) { edge_point(k, 0, n, i, j); }
+
+// Which element of a face (i, j) lies on: the corner, edge or interior number as a bit, or 0
+// for the interior.
+ElementBits element_of(int n, int i, int j) {
+  const bool i_in = i > 0 && i < n, j_in = j > 0 && j < n;
+  if (i_in && j_in) return 0;
+  if (j_in) return edge_bit(i == 0 ? 3 : 1);
+  if (i_in) return edge_bit(j == 0 ? 0 : 2);
+  return corner_bit(j == 0 ? (i == 0 ? 0 : 1) : (i == 0 ? 3 : 2));
+}
+
+// Counts the samples before (i, j) in row-major order among those of the elements `b` (and of
+// the interior when `interior`): row 0 holds corner 0, edge 0 and corner 1; each inner row
+// edge 3's sample, the interior's, edge 1's; row N corner 3, edge 2 (in increasing i) and
+// corner 2. (i, j) itself must be one of those samples.
+std::uint64_t rank(ElementBits b, bool interior, int size, int i, int j) {
+  const std::uint64_t n = static_cast<std::uint64_t>(size), m = n - 1, mi = interior ? m : 0;
+  auto has = [b](ElementBits bit) -> std::uint64_t { return (b & bit) ? 1 : 0; };
+  const std::uint64_t first_row = has(corner_bit(0)) + m * has(edge_bit(0)) + has(corner_bit(1));
+  const std::uint64_t inner_row = has(edge_bit(3)) + mi + has(edge_bit(1));
+  const std::uint64_t ui = static_cast<std::uint64_t>(i), uj = static_cast<std::uint64_t>(j);
+  if (uj == 0) {
+    if (ui == 0) return 0;
+    return has(corner_bit(0)) + (ui < n ? ui - 1 : m * has(edge_bit(0)));
+  }
+  if (uj < n) {
+    const std::uint64_t base = first_row + (uj - 1) * inner_row;
+    if (ui == 0) return base;
+    return base + has(edge_bit(3)) + (ui < n ? ui - 1 : mi);
+  }
+  const std::uint64_t base = first_row + m * inner_row;
+  if (ui == 0) return base;
+  return base + has(corner_bit(3)) + (ui < n ? ui - 1 : m * has(edge_bit(2)));
+}
+
+std::uint64_t element_samples(ElementBits b, int size) {
+  const std::uint64_t m = static_cast<std::uint64_t>(size) - 1;
+  return std::popcount(static_cast<unsigned>(b & 0x0F)) + m * std::popcount(static_cast<unsigned>(b >> 4));
+}
 
 }  // namespace
 
 LatticeNumbering::LatticeNumbering(const QuadMesh& quads, int size)
     : LatticeNumbering(quads, size, {0, static_cast<std::uint32_t>(quads.first_halfedge.size())}) {}
 
-LatticeNumbering::LatticeNumbering(const QuadMesh& quads, int size, FaceRange range)
-    : quads_(quads), n_(size), range_(range) {
+LatticeNumbering::LatticeNumbering(const QuadMesh& quads, int size, FaceRange part)
+    : quads_(quads), n_(size), range_(part) {
+  const std::uint32_t faces = static_cast<std::uint32_t>(quads.first_halfedge.size());
   if (n_ < 1) throw std::logic_error("lattice numbering needs at least one quad per side");
-  if (range.last > quads.first_halfedge.size() || range.first > range.last)
+  if (part.last > faces || part.first > part.last)
     throw std::logic_error("lattice numbering: face range past the mesh");
   const std::uint64_t m = static_cast<std::uint64_t>(n_) - 1;
   vertex_owner_.assign(quads.mesh.num_vertices(), kNoFace);
-  owned_.assign(range.size(), 0);
-  offsets_.assign(range.size() + 1, 0);
-  for (std::uint32_t f = range.first; f < range.last; ++f) {
-    std::uint8_t bits = 0;
+  owned_.assign(faces, 0);
+  offsets_.assign(faces + std::size_t{1}, 0);
+  for (std::uint32_t f = 0; f < faces; ++f) {
+    ElementBits bits = 0;
     for (int k = 0; k < 4; ++k) {
       const HalfedgeIndex h = face_halfedge(f, k);
       std::uint32_t& owner = vertex_owner_[quads.mesh.source(h).idx()];
@@ -37,23 +76,42 @@ LatticeNumbering::LatticeNumbering(const QuadMesh& quads, int size, FaceRange ra
         owner = f;
         bits |= corner_bit(k);
       }
-      std::uint32_t g = kNoFace;
-      if (!in_range_face(quads.mesh.opposite(h), g) || g > f) bits |= edge_bit(k);
+      const HalfedgeIndex o = quads.mesh.opposite(h);
+      const std::uint32_t g = quads.mesh.is_border(o) ? kNoFace : static_cast<std::uint32_t>(quads.mesh.face(o).idx());
       if (g == f) throw std::logic_error("face " + std::to_string(f) + " is its own neighbour");
+      if (g > f) bits |= edge_bit(k);
     }
-    owned_[f - range.first] = bits;
-    std::uint64_t count = m * m;
-    for (int k = 0; k < 4; ++k) count += ((bits & corner_bit(k)) ? 1 : 0) + ((bits & edge_bit(k)) ? m : 0);
-    offsets_[f - range.first + 1] = offsets_[f - range.first] + count;
+    owned_[f] = bits;
+    offsets_[f + 1] = offsets_[f] + m * m + element_samples(bits, n_);
   }
+  if (part.first > 0) find_imports();
 }
 
-bool LatticeNumbering::in_range_face(HalfedgeIndex h, std::uint32_t& face) const {
-  if (quads_.mesh.is_border(h)) return false;
-  const std::uint32_t g = static_cast<std::uint32_t>(quads_.mesh.face(h).idx());
-  if (!range_.contains(g)) return false;
-  face = g;
-  return true;
+void LatticeNumbering::find_imports() {
+  const SurfaceMesh& mesh = quads_.mesh;
+  std::vector<std::pair<std::uint32_t, ElementBits>> wanted;
+  for (std::uint32_t f = range_.first; f < range_.last; ++f) {
+    for (int k = 0; k < 4; ++k) {
+      const HalfedgeIndex h = face_halfedge(f, k);
+      const VertexIndex v = mesh.source(h);
+      const std::uint32_t vertex_owner = vertex_owner_[v.idx()];
+      if (vertex_owner < range_.first)
+        wanted.emplace_back(vertex_owner, corner_bit(corner_number(vertex_owner, v)));
+      const HalfedgeIndex o = mesh.opposite(h);
+      if (mesh.is_border(o)) continue;
+      const std::uint32_t g = static_cast<std::uint32_t>(mesh.face(o).idx());
+      if (g < range_.first) wanted.emplace_back(g, edge_bit(edge_number(g, o)));  // g owns it
+    }
+  }
+  std::sort(wanted.begin(), wanted.end());
+  for (const auto& [face, bit] : wanted) {
+    if (imports_.empty() || imports_.back().face != face) imports_.push_back({face, 0, 0});
+    imports_.back().elements |= bit;
+  }
+  for (Import& imp : imports_) {
+    imp.first = prefix_;
+    prefix_ += element_samples(imp.elements, n_);
+  }
 }
 
 HalfedgeIndex LatticeNumbering::face_halfedge(std::uint32_t f, int k) const {
@@ -68,62 +126,48 @@ int LatticeNumbering::edge_number(std::uint32_t f, HalfedgeIndex h) const {
   throw std::logic_error("halfedge is not on face " + std::to_string(f));
 }
 
-bool LatticeNumbering::owns(std::uint32_t f, int i, int j) const {
-  const std::uint8_t bits = ownership(f);
-  const int n = n_;
-  const bool i_in = i > 0 && i < n, j_in = j > 0 && j < n;
-  if (i_in && j_in) return true;
-  if (j_in) return bits & edge_bit(i == 0 ? 3 : 1);
-  if (i_in) return bits & edge_bit(j == 0 ? 0 : 2);
-  const int corner = j == 0 ? (i == 0 ? 0 : 1) : (i == 0 ? 3 : 2);
-  return bits & corner_bit(corner);
+int LatticeNumbering::corner_number(std::uint32_t f, VertexIndex v) const {
+  for (int k = 0; k < 4; ++k)
+    if (quads_.mesh.source(face_halfedge(f, k)) == v) return k;
+  throw std::logic_error("vertex is not on face " + std::to_string(f));
 }
 
-// Counts the owned samples before (i, j) in row-major order: row 0 holds corner 0, edge 0 and
-// corner 1; each inner row edge 3's sample, the interior, edge 1's sample; row N corner 3,
-// edge 2 (reversed, as rows run in increasing i) and corner 2.
-std::uint64_t LatticeNumbering::rank(std::uint32_t f, int i, int j) const {
-  const std::uint8_t b = ownership(f);
-  const std::uint64_t n = static_cast<std::uint64_t>(n_), m = n - 1;
-  auto has = [b](std::uint8_t bit) -> std::uint64_t { return (b & bit) ? 1 : 0; };
-  const std::uint64_t first_row = has(corner_bit(0)) + m * has(edge_bit(0)) + has(corner_bit(1));
-  const std::uint64_t inner_row = has(edge_bit(3)) + m + has(edge_bit(1));
-  const std::uint64_t ui = static_cast<std::uint64_t>(i);
-  if (j == 0) {
-    if (i == 0) return 0;
-    return has(corner_bit(0)) + (ui < n ? ui - 1 : m * has(edge_bit(0)));
-  }
-  if (static_cast<std::uint64_t>(j) < n) {
-    const std::uint64_t base = first_row + (static_cast<std::uint64_t>(j) - 1) * inner_row;
-    if (i == 0) return base;
-    return base + has(edge_bit(3)) + (ui < n ? ui - 1 : m);
-  }
-  const std::uint64_t base = first_row + m * inner_row;
-  if (i == 0) return base;
-  return base + has(corner_bit(3)) + (ui < n ? ui - 1 : m * has(edge_bit(2)));
+bool LatticeNumbering::owns(std::uint32_t f, int i, int j) const {
+  const ElementBits e = element_of(n_, i, j);
+  return e == 0 || (ownership(f) & e);
+}
+
+bool LatticeNumbering::on_elements(ElementBits elements, int n, int i, int j) {
+  return elements & element_of(n, i, j);
+}
+
+std::uint64_t LatticeNumbering::index_of_owned(std::uint32_t g, int i, int j) const {
+  if (range_.contains(g))
+    return prefix_ + offsets_[g] - offsets_[range_.first] + rank(ownership(g), true, n_, i, j);
+  const auto imp = std::lower_bound(imports_.begin(), imports_.end(), g,
+                                    [](const Import& a, std::uint32_t face) { return a.face < face; });
+  if (imp == imports_.end() || imp->face != g)
+    throw std::logic_error("face " + std::to_string(g) + " owns a sample but is not imported");
+  return imp->first + rank(imp->elements, false, n_, i, j);
 }
 
 LatticeNumbering::FaceIndices::FaceIndices(const LatticeNumbering& numbering, std::uint32_t f)
     : numbering_(numbering), face_(f) {
   const SurfaceMesh& mesh = numbering.quads_.mesh;
   const int n = numbering.n_;
-  const std::uint8_t bits = numbering.ownership(f);
   for (int k = 0; k < 4; ++k) {
     const HalfedgeIndex h = numbering.face_halfedge(f, k);
     const VertexIndex v = mesh.source(h);
     const std::uint32_t g = numbering.vertex_owner_[v.idx()];
-    int corner = 0;
-    while (mesh.source(numbering.face_halfedge(g, corner)) != v) ++corner;
     int i = 0, j = 0;
-    corner_point(corner, n, i, j);
-    corner_[k] = numbering.block_offset(g) + numbering.rank(g, i, j);
-
-    if (bits & edge_bit(k)) {
+    corner_point(numbering.corner_number(g, v), n, i, j);
+    corner_[k] = numbering.index_of_owned(g, i, j);
+    if (numbering.ownership(f) & edge_bit(k)) {
       edge_[k] = {f, k, false};
     } else {
       const HalfedgeIndex opposite = mesh.opposite(h);
-      const std::uint32_t g_edge = static_cast<std::uint32_t>(mesh.face(opposite).idx());
-      edge_[k] = {g_edge, numbering.edge_number(g_edge, opposite), true};
+      const std::uint32_t owner = static_cast<std::uint32_t>(mesh.face(opposite).idx());
+      edge_[k] = {owner, numbering.edge_number(owner, opposite), true};
     }
   }
 }
@@ -133,13 +177,13 @@ std::uint64_t LatticeNumbering::FaceIndices::edge_index(int k, int t) const {
   const int n = numbering_.n_;
   int i = 0, j = 0;
   edge_point(e.edge, e.flipped ? n - t : t, n, i, j);
-  return numbering_.block_offset(e.face) + numbering_.rank(e.face, i, j);
+  return numbering_.index_of_owned(e.face, i, j);
 }
 
 std::uint64_t LatticeNumbering::FaceIndices::index(int i, int j) const {
   const int n = numbering_.n_;
   const bool i_in = i > 0 && i < n, j_in = j > 0 && j < n;
-  if (i_in && j_in) return numbering_.block_offset(face_) + numbering_.rank(face_, i, j);
+  if (i_in && j_in) return numbering_.index_of_owned(face_, i, j);
   if (i_in) return j == 0 ? edge_index(0, i) : edge_index(2, n - i);
   if (j_in) return i == n ? edge_index(1, j) : edge_index(3, n - j);
   return corner_[j == 0 ? (i == 0 ? 0 : 1) : (i == 0 ? 3 : 2)];

@@ -17,10 +17,15 @@
 // faces of an edge of an oriented manifold mesh run it in opposite directions, so the point at
 // t on one side is the point at N-t on the other.
 //
-// A numbering may cover a range of faces only: then faces outside it do not exist for it (they
-// own nothing and are nobody's neighbour), which is how a large output is cut into parts.
-// Memory: O(F) for the block offsets plus O(V) for the vertex owners; nothing grows with N.
-#include <array>
+// Parts. A numbering may cover a range of faces [a, b) only, as a self-contained vertex set for
+// one primitive of a large output: the samples its faces touch. Those owned by faces in the
+// range come in their global order, after a prefix of the ones owned by earlier faces (on the
+// seam with earlier parts), which are imported: per such owner face, the border samples it owns
+// that the range touches, in its row-major order. Tessellating each importing owner face alone
+// gives them the very values the owner gave them in its own part, so parts meet without cracks.
+//
+// Memory: O(F) for the block offsets, O(V) for the vertex owners, O(faces of the range) for the
+// imports; nothing grows with N.
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -35,66 +40,79 @@ struct FaceRange {
   bool contains(std::uint32_t f) const { return f >= first && f < last; }
 };
 
+// Border elements of a face as bits: bit k = corner k, bit 4+k = edge k (its N-1 inner samples).
+using ElementBits = std::uint8_t;
+constexpr ElementBits corner_bit(int k) { return ElementBits(1u << k); }
+constexpr ElementBits edge_bit(int k) { return ElementBits(1u << (4 + k)); }
+
 class LatticeNumbering {
  public:
-  // `size` = N >= 1, quads per side of every face's lattice. Faces outside `range` are ignored.
-  LatticeNumbering(const QuadMesh& quads, int size, FaceRange range);
-  LatticeNumbering(const QuadMesh& quads, int size);  // all faces
+  // `size` = N >= 1, quads per side of every face's lattice. The whole mesh, or a part of it.
+  LatticeNumbering(const QuadMesh& quads, int size);
+  LatticeNumbering(const QuadMesh& quads, int size, FaceRange part);
 
   int size() const { return n_; }
   FaceRange range() const { return range_; }
-  std::uint64_t vertex_count() const { return offsets_.back(); }
+  std::uint64_t vertex_count() const { return prefix_ + own_count(); }
   std::uint64_t triangle_count() const { return 2ull * range_.size() * n_ * n_; }
-  // First index of face f's block, and how many samples it owns (f in the range).
-  std::uint64_t block_offset(std::uint32_t f) const { return offsets_[f - range_.first]; }
-  std::uint64_t block_size(std::uint32_t f) const {
-    return offsets_[f - range_.first + 1] - offsets_[f - range_.first];
-  }
 
-  // Which of face f's samples it owns: bit k = corner k, bit 4+k = edge k.
-  std::uint8_t ownership(std::uint32_t f) const { return owned_[f - range_.first]; }
+  // Whether face f (any face of the mesh) owns its sample (i, j).
   bool owns(std::uint32_t f, int i, int j) const;
 
-  // The global indices of one face's lattice, for the index buffer: index(i, j) for any sample
-  // of the face, shared or not, in O(1) after an O(1) setup per face.
+  // Samples owned by an earlier face that the part touches: they are indices
+  // [first, first + count) of the part, in the owner's row-major order.
+  struct Import {
+    std::uint32_t face;
+    ElementBits elements;  // which of its border elements
+    std::uint64_t first;
+  };
+  const std::vector<Import>& imports() const { return imports_; }
+  // Whether (i, j) lies on one of the border elements named, never inside them all.
+  static bool on_elements(ElementBits elements, int n, int i, int j);
+
+  // The indices of one face's lattice, for the index buffer: index(i, j) for any sample of a
+  // face in the range, shared or not, in O(1) after an O(1) setup per face.
   class FaceIndices {
    public:
     FaceIndices(const LatticeNumbering& numbering, std::uint32_t f);
     std::uint64_t index(int i, int j) const;
 
    private:
-    struct EdgeRef {      // where the samples inside edge k live
+    struct EdgeRef {       // where the samples inside edge k live
       std::uint32_t face;  // the face that owns them
       int edge;            // as that face's edge number
       bool flipped;        // the owner runs the edge the other way (parameter t -> N - t)
     };
+    std::uint64_t edge_index(int k, int t) const;  // 0 < t < N
     const LatticeNumbering& numbering_;
     std::uint32_t face_;
-    std::array<std::uint64_t, 4> corner_{};
-    std::array<EdgeRef, 4> edge_{};
-    std::uint64_t edge_index(int k, int t) const;  // 0 < t < N
+    std::uint64_t corner_[4] = {};
+    EdgeRef edge_[4] = {};
   };
 
-  // Rank of an owned sample (i, j) within face f's block.
-  std::uint64_t rank(std::uint32_t f, int i, int j) const;
-  // The halfedge of face f's edge k, and the inverse: which edge of its face a halfedge is.
+ private:
+  ElementBits ownership(std::uint32_t f) const { return owned_[f]; }
+  std::uint64_t own_count() const { return offsets_[range_.last] - offsets_[range_.first]; }
+  // The index in this numbering of sample (i, j) of face g, which owns it.
+  std::uint64_t index_of_owned(std::uint32_t g, int i, int j) const;
   HalfedgeIndex face_halfedge(std::uint32_t f, int k) const;
   int edge_number(std::uint32_t f, HalfedgeIndex h) const;
-
- private:
-  bool in_range_face(HalfedgeIndex h, std::uint32_t& face) const;
+  int corner_number(std::uint32_t f, VertexIndex v) const;
+  void find_imports();
 
   const QuadMesh& quads_;
   int n_;
   FaceRange range_;
-  std::vector<std::uint64_t> offsets_;     // per face in the range, +1
-  std::vector<std::uint8_t> owned_;        // per face in the range
+  std::vector<std::uint64_t> offsets_;       // global block offsets, per face, +1
+  std::vector<ElementBits> owned_;           // per face
   std::vector<std::uint32_t> vertex_owner_;  // per vertex of the quad mesh
+  std::vector<Import> imports_;              // by face
+  std::uint64_t prefix_ = 0;                 // samples imported
 };
 
 // Cuts the faces [0, F) into consecutive ranges, each as long as `fits(vertices, triangles)`
-// holds for the welded counts of that range alone (a range of one face is kept even when it does
-// not fit). The counts are exact: those LatticeNumbering(quads, size, range) will have.
+// holds for the counts of that range alone (a range of one face is kept even when it does not
+// fit). The counts are exact: those LatticeNumbering(quads, size, range) will have.
 std::vector<FaceRange> split_faces(
     const QuadMesh& quads, int size,
     const std::function<bool(std::uint64_t vertices, std::uint64_t triangles)>& fits);

@@ -23,24 +23,31 @@ FloatVertex to_float(const Vec3r& p, const Vec3r* n) {
   return v;
 }
 
-// Keeps the samples that the numbering says each face owns, in the order they come, which is
-// the index order.
-class OwnedSampleSink : public SampleSink {
+// Keeps the samples that belong in the numbering's vertex buffer, in the order they come,
+// which is the index order: of an imported face the border samples it lends the part, of a face
+// in the range those it owns.
+class SelectingSink : public SampleSink {
  public:
-  OwnedSampleSink(const LatticeNumbering& numbering, VertexWriter& out,
-                  const std::function<bool()>& cancelled)
+  SelectingSink(const LatticeNumbering& numbering, VertexWriter& out,
+                const std::function<bool()>& cancelled)
       : numbering_(numbering), out_(out), cancelled_(cancelled) {
     run_.reserve(kRunCapacity);
   }
+  // The faces to come are imported ones, each lending `elements` (0: faces of the range).
+  void select(ElementBits elements) { import_ = elements; }
 
   void begin_face(std::uint32_t face, int size) override {
     check_cancelled(cancelled_);
-    if (size != numbering_.size() || !numbering_.range().contains(face))
+    if (size != numbering_.size() || (import_ == 0 && !numbering_.range().contains(face)))
       throw std::logic_error("tessellator and numbering disagree on face " + std::to_string(face));
   }
   void samples(const SampleSpan& s) override {
+    const int n = numbering_.size();
     for (int k = 0; k < s.count; ++k) {
-      if (!numbering_.owns(s.face, s.first + k, s.row)) continue;
+      const int i = s.first + k;
+      const bool keep = import_ ? LatticeNumbering::on_elements(import_, n, i, s.row)
+                                : numbering_.owns(s.face, i, s.row);
+      if (!keep) continue;
       run_.push_back(to_float(s.positions[k], s.normals ? &s.normals[k] : nullptr));
       if (run_.size() == kRunCapacity) flush();
     }
@@ -57,6 +64,7 @@ class OwnedSampleSink : public SampleSink {
   const LatticeNumbering& numbering_;
   VertexWriter& out_;
   const std::function<bool()>& cancelled_;
+  ElementBits import_ = 0;
   std::vector<FloatVertex> run_;
   std::uint64_t written_ = 0;
 };
@@ -78,7 +86,13 @@ void check_cancelled(const std::function<bool()>& cancelled) {
 
 std::uint64_t run_vertex_pass(const Tessellator& tessellator, const LatticeNumbering& numbering,
                               VertexWriter& out, const std::function<bool()>& cancelled) {
-  OwnedSampleSink sink(numbering, out, cancelled);
+  SelectingSink sink(numbering, out, cancelled);
+  // Imported samples are evaluated by their owner, alone: the values it gave them in its part.
+  for (const LatticeNumbering::Import& imp : numbering.imports()) {
+    sink.select(imp.elements);
+    tessellator.run(sink, imp.face, imp.face + 1);
+  }
+  sink.select(0);
   tessellator.run(sink, numbering.range().first, numbering.range().last);
   sink.flush();
   if (sink.written() != numbering.vertex_count())
