@@ -108,6 +108,7 @@ int run_tessellate(const TessellateOptions& options) {
   tess.depth = options.depth;
   tess.boundary = boundary;
   tess.normals = true;
+  tess.threads = options.threads;
   const Tessellator tessellator(control, tess);
 
   WriteOptions write;
@@ -165,6 +166,9 @@ Command add_tessellate_command(CLI::App& parent) {
       ->check(CLI::IsMember({"obj", "gltf", "glb"}));
   app->add_flag("--stats", o.stats, "Print one JSON object of counts, time and memory on stderr");
   app->add_flag("-q,--quiet", o.quiet, "Print no warnings");
+  app->add_option("-j,--threads", o.threads,
+                  "Tessellate on N threads (default 1); the output is byte-identical for every N")
+      ->check(CLI::Range(1, 256));
   return {app, [state] {
             TessellateOptions options = state->options;
             if (!state->boundary.empty())

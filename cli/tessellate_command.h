@@ -21,6 +21,7 @@ struct TessellateOptions {
   bool triangles = false;                // OBJ and PLY: triangles instead of quads
   bool stats = false;                    // one JSON line on standard error at the end
   bool quiet = false;                    // no warnings
+  int threads = 1;                       // tessellation threads; the output is the same for all
 };
 
 // Runs `tessellate`. Returns the exit code; throws InputError, UsageError or OutputError. A reader

@@ -117,6 +117,20 @@ TEST_F(TessellateCli, FileAndPipeGiveTheSameValidGlb) {
   EXPECT_TRUE(only_expected_files({"out.glb", "pipe.glb"}));
 }
 
+TEST_F(TessellateCli, OutputIsByteIdenticalForEveryThreadCount) {
+  // spot has triangles, pentagons and extraordinary vertices: split faces and regular ones.
+  for (const char* threads : {"1", "2", "3"}) {
+    Run r = tessellate(source("data/spot.obj") + " -o " + path(std::string("j") + threads + ".glb") +
+                       " -d 5 -j " + threads);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const std::string one = slurp(file("j1.glb"));
+  EXPECT_GT(one.size(), 100000u);
+  EXPECT_TRUE(one == slurp(file("j2.glb"))) << "-j 2 differs from -j 1";
+  EXPECT_TRUE(one == slurp(file("j3.glb"))) << "-j 3 differs from -j 1";
+  EXPECT_EQ(validation_problems("j2.glb"), "");
+}
+
 TEST_F(TessellateCli, WritesEachFormatByItsExtension) {
   for (const char* name : {"out.glb", "out.gltf", "out.obj", "out.ply"}) {
     Run r = tessellate(source("data/tri_ngon.obj") + " -o " + path(name) + " -d 2");

@@ -70,8 +70,8 @@ struct Chunk {
 // Cuts the run into chunks of about `budget` samples, rows of one face at a time.
 class ChunkSource {
  public:
-  ChunkSource(const Tessellator& t, std::size_t budget)
-      : faces_(t.faces()), rows_(t.lattice_size() + 1), budget_(std::max<std::size_t>(budget, 1)) {}
+  ChunkSource(const Tessellator& t, std::size_t budget, std::size_t first, std::size_t last)
+      : faces_(last), rows_(t.lattice_size() + 1), budget_(std::max<std::size_t>(budget, 1)), face_(first) {}
 
   // A chunk overshoots the budget by less than one row.
   std::size_t most_samples() const { return budget_ + static_cast<std::size_t>(rows_); }
@@ -97,18 +97,19 @@ class ChunkSource {
   std::size_t faces_;
   int rows_;
   std::size_t budget_;
-  std::size_t face_ = 0;
+  std::size_t face_;
   int row_ = 0;
 };
 
 }  // namespace
 
-void run_parallel(const Tessellator& tessellator, SampleSink& sink, const ParallelOptions& options) {
+void run_parallel(const Tessellator& tessellator, SampleSink& sink, const ParallelOptions& options,
+                  std::size_t first, std::size_t last) {
   if (options.threads <= 1) {
-    tessellator.run(sink);
+    TessellationWorker(tessellator).run(sink, first, last);
     return;
   }
-  ChunkSource source(tessellator, options.samples_per_chunk);
+  ChunkSource source(tessellator, options.samples_per_chunk, first, last);
   tbb::enumerable_thread_specific<std::unique_ptr<TessellationWorker>> workers;
   tbb::task_arena arena(options.threads);
   // Two chunks in flight per thread keep the workers busy while the writer drains. Tokens

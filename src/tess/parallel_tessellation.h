@@ -15,6 +15,11 @@ struct ParallelOptions {
   std::size_t samples_per_chunk = std::size_t{1} << 16;  // ~3 MiB of samples per chunk
 };
 
-void run_parallel(const Tessellator& tessellator, SampleSink& sink, const ParallelOptions& options);
+// Faces [first, last) of the quad mesh, as Tessellator::run(sink, first, last) would.
+void run_parallel(const Tessellator& tessellator, SampleSink& sink, const ParallelOptions& options,
+                  std::size_t first, std::size_t last);
+inline void run_parallel(const Tessellator& tessellator, SampleSink& sink, const ParallelOptions& options) {
+  run_parallel(tessellator, sink, options, 0, tessellator.faces());
+}
 
 }  // namespace fdtess

@@ -6,6 +6,7 @@
 
 #include "tess/face_emitter.h"
 #include "tess/gather.h"
+#include "tess/parallel_tessellation.h"
 #include "util/error.h"
 
 namespace fdtess {
@@ -120,8 +121,7 @@ void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin
 }
 
 void Tessellator::run(SampleSink& sink, std::size_t first, std::size_t last) const {
-  TessellationWorker worker(*this);
-  worker.run(sink, first, last);
+  run_parallel(*this, sink, {options_.threads}, first, last);
 }
 
 Tessellator::PatchCounts Tessellator::patch_counts() const {

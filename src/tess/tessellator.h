@@ -15,6 +15,9 @@ struct TessellationOptions {
   int depth = 3;  // 0..kMaxDepth; at least 1 for a mesh with non-quad faces
   BoundaryMode boundary = BoundaryMode::kEdgeAndCorner;
   bool normals = true;
+  // Worker threads for run(); the output is bit-identical for every count
+  // (parallel_tessellation.h).
+  int threads = 1;
 };
 
 class Tessellator {
@@ -27,7 +30,8 @@ class Tessellator {
   int lattice_size() const { return 1 << face_depth_; }
   std::size_t faces() const { return quads_.mesh.num_faces(); }
 
-  // Tessellates faces [first, last) of the quad mesh into `sink`, in face order.
+  // Tessellates faces [first, last) of the quad mesh into `sink`, in face order, on
+  // options.threads threads.
   void run(SampleSink& sink, std::size_t first, std::size_t last) const;
   void run(SampleSink& sink) const { run(sink, 0, faces()); }
 
