@@ -16,12 +16,7 @@
 #include <string>
 #include <vector>
 
-// The configuration of src/io/tinygltf_impl.cpp, whose implementation this links against.
-#define tinygltf fdtess_tinygltf
-#define TINYGLTF_NO_STB_IMAGE
-#define TINYGLTF_NO_STB_IMAGE_WRITE
-#define TINYGLTF_NO_EXTERNAL_IMAGE
-#include <tiny_gltf.h>
+#include "io/tinygltf_config.h"
 
 #include "out/lattice_numbering.h"
 #include "out/mesh_writer.h"

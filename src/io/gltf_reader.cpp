@@ -8,12 +8,7 @@
 // checked here before use.
 #include "io/gltf_reader.h"
 
-// This configuration block must stay identical to the one in tinygltf_impl.cpp.
-#define tinygltf fdtess_tinygltf
-#define TINYGLTF_NO_STB_IMAGE
-#define TINYGLTF_NO_STB_IMAGE_WRITE
-#define TINYGLTF_NO_EXTERNAL_IMAGE
-#include <tiny_gltf.h>
+#include "io/tinygltf_config.h"
 
 #include <draco/compression/decode.h>
 #include <draco/mesh/mesh.h>

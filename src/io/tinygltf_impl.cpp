@@ -1,12 +1,4 @@
-// The one translation unit that compiles tinygltf's implementation.
-//
-// This configuration block must stay identical to the one in gltf_reader.cpp.
-// tinygltf is compiled under its own namespace name: libdraco.so exports the tinygltf::
-// symbols of the copy it bundles (another version, other class layouts), and two definitions
-// of one symbol would let the dynamic linker mix them.
-#define tinygltf fdtess_tinygltf
-#define TINYGLTF_NO_STB_IMAGE        // images are never decoded
-#define TINYGLTF_NO_STB_IMAGE_WRITE  // fdtess does not write through tinygltf
-#define TINYGLTF_NO_EXTERNAL_IMAGE   // nor reads image files
+// The one translation unit that compiles tinygltf's implementation, under the project's
+// configuration (tinygltf_config.h).
 #define TINYGLTF_IMPLEMENTATION
-#include <tiny_gltf.h>
+#include "io/tinygltf_config.h"
