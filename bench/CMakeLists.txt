@@ -1,0 +1,11 @@
+# Benchmarks (FDTESS_BUILD_BENCH=ON); bench/rss_vs_depth.sh builds and runs them.
+
+# Debian's OpenSubdiv CMake config names a static libosdCPU.a that the package does not ship,
+# so find_package(OpenSubdiv) fails: find the headers and the shared library directly.
+find_path(OSD_INCLUDE_DIR opensubdiv/far/topologyRefiner.h REQUIRED)
+find_library(OSD_CPU_LIBRARY NAMES osdCPU REQUIRED)
+
+# Standalone on purpose: it measures OpenSubdiv's memory, so it links nothing of fdtess's.
+add_executable(osd_uniform osd_uniform.cpp)
+target_include_directories(osd_uniform SYSTEM PRIVATE ${OSD_INCLUDE_DIR})
+target_link_libraries(osd_uniform PRIVATE ${OSD_CPU_LIBRARY})
