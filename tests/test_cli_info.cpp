@@ -11,6 +11,7 @@
 #include <string>
 
 #include "fdtess/version.h"
+#include "file_test_support.h"
 
 namespace fdtess {
 namespace {
@@ -22,12 +23,7 @@ struct RunResult {
   std::string out, err;
 };
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::slurp;
 
 std::string source(const std::string& relative) {
   return std::string(FDTESS_SOURCE_DIR) + "/" + relative;

@@ -15,18 +15,14 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include "file_test_support.h"
 
 namespace fdtess {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::slurp;
 
 // `text` as one shell word.
 std::string quote(const std::string& text) {

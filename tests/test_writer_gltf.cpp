@@ -20,6 +20,7 @@
 
 #include "out/lattice_numbering.h"
 #include "out/mesh_writer.h"
+#include "file_test_support.h"
 #include "tess_test_support.h"
 #include "util/error.h"
 
@@ -30,29 +31,8 @@ namespace fs = std::filesystem;
 using testing::CollectingSink;
 using testing::load_mesh;
 using testing::source_path;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// A fresh directory, removed with everything in it at the end of the test.
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "fdtess_writer_XXXXXX").string();
-    if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using testing::slurp;
+using testing::TempDir;
 
 struct Validation {
   int exit_code = -1;

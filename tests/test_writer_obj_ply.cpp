@@ -15,6 +15,7 @@
 #include "io/obj_reader.h"
 #include "mesh/control_mesh.h"
 #include "out/mesh_writer.h"
+#include "file_test_support.h"
 #include "tess_test_support.h"
 
 namespace fdtess {
@@ -22,27 +23,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::load_mesh;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "fdtess_objply_XXXXXX").string();
-    if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
+using testing::slurp;
+using testing::TempDir;
 
 WriteResult write(const Tessellator& t, const fs::path& path, OutputFormat format,
                   bool triangles = false) {
