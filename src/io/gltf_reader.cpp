@@ -30,6 +30,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "io/gltf_uri_check.h"
 #include "util/error.h"
 
 namespace fdtess {
@@ -190,15 +191,18 @@ tinygltf::Model load_model(std::span<const std::uint8_t> bytes, const GltfSource
   const bool binary = source.container == GltfContainer::kBinary ||
                       (bytes.size() >= 4 && load<std::uint32_t>(bytes.data()) == kGlbMagic);
   if (!binary) {
-    const std::optional<std::string> edited = without_draco_indices(
-        std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+    const std::string_view json(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+    if (!source.allow_external_paths) check_gltf_uris(json, source.base_dir, message_name(source.name));
+    const std::optional<std::string> edited = without_draco_indices(json);
     if (!edited) return run_tinygltf(bytes, false, source, warnings);
     return run_tinygltf(std::span(reinterpret_cast<const std::uint8_t*>(edited->data()), edited->size()),
                         false, source, warnings);
   }
   check_glb(bytes, message_name(source.name));
-  const std::optional<std::string> edited = without_draco_indices(std::string_view(
-      reinterpret_cast<const char*>(bytes.data()) + 20, load<std::uint32_t>(bytes.data() + 12)));
+  const std::string_view json(reinterpret_cast<const char*>(bytes.data()) + 20,
+                              load<std::uint32_t>(bytes.data() + 12));
+  if (!source.allow_external_paths) check_gltf_uris(json, source.base_dir, message_name(source.name));
+  const std::optional<std::string> edited = without_draco_indices(json);
   if (!edited) return run_tinygltf(bytes, true, source, warnings);
   return run_tinygltf(replace_glb_json(bytes, *edited), true, source, warnings);
 }
@@ -686,7 +690,8 @@ PolygonSoup read_gltf(std::istream& in, const GltfSource& source) {
   return read_gltf(std::span<const std::uint8_t>(bytes), source);
 }
 
-PolygonSoup read_gltf_file(const std::string& path, GltfContainer container) {
+PolygonSoup read_gltf_file(const std::string& path, GltfContainer container,
+                           bool allow_external_paths) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw InputError(path, "", std::string("cannot open: ") + std::strerror(EISDIR));
@@ -694,7 +699,7 @@ PolygonSoup read_gltf_file(const std::string& path, GltfContainer container) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
   const std::string base_dir = std::filesystem::path(path).parent_path().string();
-  return read_gltf(in, GltfSource{path, base_dir, container});
+  return read_gltf(in, GltfSource{path, base_dir, container, allow_external_paths});
 }
 
 }  // namespace fdtess

@@ -26,6 +26,9 @@ struct GltfSource {
   std::string name;      // names the input in messages and PolygonSoup::source ("-": stdin)
   std::string base_dir;  // where relative buffer URIs are found; "" is the current directory
   GltfContainer container = GltfContainer::kJson;  // data starting "glTF" is read as GLB anyway
+  // Buffer and image URIs may name files outside base_dir (absolute paths, "../"); by default
+  // such a file is refused (io/gltf_uri_check.h).
+  bool allow_external_paths = false;
 };
 
 // Reads a whole glTF or GLB held in memory. Throws InputError naming the file and the place
@@ -39,6 +42,7 @@ PolygonSoup read_gltf(std::istream& in, const GltfSource& source);
 
 // Reads the file at `path`; its buffers are found relative to its directory.
 // Throws InputError("cannot open: ...") if it cannot be read.
-PolygonSoup read_gltf_file(const std::string& path, GltfContainer container);
+PolygonSoup read_gltf_file(const std::string& path, GltfContainer container,
+                           bool allow_external_paths = false);
 
 }  // namespace fdtess

@@ -81,21 +81,22 @@ class PrefixedStreambuf : public std::streambuf {
   std::array<char, 1 << 16> buf_{};
 };
 
-PolygonSoup read_stream(std::istream& in, InputFormat format, const std::string& name) {
+PolygonSoup read_stream(std::istream& in, InputFormat format, const std::string& name,
+                        bool allow_external_paths) {
   if (format == InputFormat::kObj) return read_obj(in, name);
   const GltfContainer container =
       format == InputFormat::kGlb ? GltfContainer::kBinary : GltfContainer::kJson;
-  return read_gltf(in, GltfSource{name, "", container});
+  return read_gltf(in, GltfSource{name, "", container, allow_external_paths});
 }
 
-PolygonSoup read_stdin(std::optional<InputFormat> forced) {
-  if (forced) return read_stream(std::cin, *forced, "-");
+PolygonSoup read_stdin(std::optional<InputFormat> forced, bool allow_external_paths) {
+  if (forced) return read_stream(std::cin, *forced, "-", allow_external_paths);
   std::streambuf& in = *std::cin.rdbuf();
   std::string head = read_head(in, "-");
   const InputFormat format = sniff(head);
   PrefixedStreambuf buf(std::move(head), in);
   std::istream stream(&buf);
-  return read_stream(stream, format, "-");
+  return read_stream(stream, format, "-", allow_external_paths);
 }
 
 InputFormat sniff_file(const std::string& path) {
@@ -119,13 +120,18 @@ InputFormat parse_input_format(const std::string& name) {
 }
 
 PolygonSoup read_input(const std::string& path, std::optional<InputFormat> forced) {
-  if (path == "-") return read_stdin(forced);
-  std::optional<InputFormat> format = forced ? forced : format_from_extension(path);
+  return read_input(path, ReadOptions{forced, false});
+}
+
+PolygonSoup read_input(const std::string& path, const ReadOptions& options) {
+  const bool external = options.allow_external_paths;
+  if (path == "-") return read_stdin(options.format, external);
+  std::optional<InputFormat> format = options.format ? options.format : format_from_extension(path);
   if (!format) format = sniff_file(path);
   switch (*format) {
     case InputFormat::kObj: return read_obj_file(path);
-    case InputFormat::kGltf: return read_gltf_file(path, GltfContainer::kJson);
-    case InputFormat::kGlb: return read_gltf_file(path, GltfContainer::kBinary);
+    case InputFormat::kGltf: return read_gltf_file(path, GltfContainer::kJson, external);
+    case InputFormat::kGlb: return read_gltf_file(path, GltfContainer::kBinary, external);
   }
   return read_obj_file(path);
 }

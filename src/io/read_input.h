@@ -20,4 +20,12 @@ InputFormat parse_input_format(const std::string& name);
 // error for malformed input.
 PolygonSoup read_input(const std::string& path, std::optional<InputFormat> forced);
 
+struct ReadOptions {
+  std::optional<InputFormat> format;  // as `forced` above
+  bool allow_external_paths = false;  // glTF URIs outside the input's folder (GltfSource)
+};
+
+// As above, with every reading option.
+PolygonSoup read_input(const std::string& path, const ReadOptions& options);
+
 }  // namespace fdtess

@@ -1,9 +1,12 @@
 #include "out/mesh_writer.h"
 
 #include <cctype>
+#include <cstdio>
 #include <filesystem>
 
+#include "out/draco_writer.h"
 #include "out/gltf_writer.h"
+#include "out/lattice_numbering.h"
 #include "out/obj_writer.h"
 #include "out/ply_writer.h"
 #include "util/error.h"
@@ -23,6 +26,33 @@ std::optional<OutputFormat> format_named(const std::string& name) {
   if (s == "obj") return OutputFormat::kObj;
   if (s == "ply") return OutputFormat::kPly;
   return std::nullopt;
+}
+
+std::uint64_t decimal_digits(std::uint64_t n) {
+  std::uint64_t digits = 1;
+  for (; n >= 10; n /= 10) ++digits;
+  return digits;
+}
+
+// OBJ at its longest: every float as "-1.23456789e-38" (shortest round-trip text of a float is
+// at most 15 characters), every index with as many digits as the largest.
+std::uint64_t obj_bytes_bound(std::uint64_t vertices, std::uint64_t quads, bool triangles) {
+  constexpr std::uint64_t kFloat = 15, kHeader = 128;
+  const std::uint64_t vertex_lines = (1 + 3 * (1 + kFloat) + 1) + (2 + 3 * (1 + kFloat) + 1);
+  const std::uint64_t corner = 1 + 2 * decimal_digits(vertices) + 2;
+  const std::uint64_t faces = triangles ? 2 * quads * (2 + 3 * corner) : quads * (2 + 4 * corner);
+  return kHeader + vertices * vertex_lines + faces;
+}
+
+std::uint64_t ply_bytes(std::uint64_t vertices, std::uint64_t quads, bool triangles) {
+  constexpr std::uint64_t kHeader = 512;  // an upper bound of the fixed text header
+  return kHeader + 24 * vertices + (triangles ? 2 * quads * (1 + 12) : quads * (1 + 16));
+}
+
+std::string gib(std::uint64_t bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f GiB", static_cast<double>(bytes) / (1ull << 30));
+  return text;
 }
 
 }  // namespace
@@ -48,7 +78,28 @@ const char* output_format_name(OutputFormat format) {
   return "?";
 }
 
+std::uint64_t predicted_output_bytes(const Tessellator& tessellator, const WriteOptions& options) {
+  if (options.format == OutputFormat::kGlb || options.format == OutputFormat::kGltf)
+    return predicted_glb_bytes(tessellator);
+  const LatticeNumbering numbering(tessellator.quad_mesh(), tessellator.lattice_size());
+  const std::uint64_t quads = numbering.triangle_count() / 2;
+  return options.format == OutputFormat::kObj
+             ? obj_bytes_bound(numbering.vertex_count(), quads, options.triangles)
+             : ply_bytes(numbering.vertex_count(), quads, options.triangles);
+}
+
 WriteResult write_tessellation(const Tessellator& tessellator, const WriteOptions& options) {
+  const std::uint64_t predicted = predicted_output_bytes(tessellator, options);
+  if (predicted > options.max_output_bytes)
+    throw UsageError("the output would be " + std::to_string(predicted) + " bytes (" +
+                     gib(predicted) + ", predicted from the topology), over the limit of " +
+                     std::to_string(options.max_output_bytes) +
+                     " bytes: use a lower depth, or raise --max-output-bytes");
+  if (options.draco) {
+    if (options.format == OutputFormat::kGlb) return write_draco_glb(tessellator, options);
+    if (options.format == OutputFormat::kGltf) return write_draco_gltf(tessellator, options);
+    throw UsageError("Draco compression is for glb and gltf output");
+  }
   switch (options.format) {
     case OutputFormat::kGlb: return write_glb(tessellator, options);
     case OutputFormat::kGltf: return write_gltf(tessellator, options);

@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "out/draco_writer.h"
 #include "tess/tessellator.h"
 
 namespace fdtess {
@@ -35,12 +36,23 @@ inline constexpr std::uint64_t kMaxGlbBytes = 0xFFFFFFFFull;
 // each a primitive with its own buffer.
 inline constexpr std::uint64_t kMaxGltfBufferBytes = std::uint64_t{1} << 31;
 
+// Default for WriteOptions::max_output_bytes: a depth typed one too high must not fill a disk.
+inline constexpr std::uint64_t kDefaultMaxOutputBytes = std::uint64_t{16} << 30;
+
 struct WriteOptions {
   std::string path;  // "-" for standard output
   OutputFormat format = OutputFormat::kGlb;
   bool triangles = false;  // OBJ and PLY: two triangles per quad instead of the quad
   std::uint64_t max_buffer_bytes = kMaxGltfBufferBytes;  // .gltf parts (tests use less)
   std::function<bool()> cancelled;  // polled once per face; true stops with Interrupted
+  // glb and gltf: compress with KHR_draco_mesh_compression, in chunks (out/draco_writer.h).
+  std::optional<DracoOptions> draco;
+  // Called once per face of every pass the writer makes over the faces (two, or three when the
+  // bounds must be found first), with the faces done and the total over all passes; the last
+  // call has done == total, at the end.
+  std::function<void(std::uint64_t done, std::uint64_t total)> progress;
+  // Refuse, before any work, an output predicted to be larger (predicted_output_bytes).
+  std::uint64_t max_output_bytes = kDefaultMaxOutputBytes;
 };
 
 struct WriteResult {
@@ -60,7 +72,13 @@ class Interrupted : public std::runtime_error {
 // The size of a GLB of this tessellation, exact, from the topology alone.
 std::uint64_t predicted_glb_bytes(const Tessellator& tessellator);
 
-// Writes the tessellation. Throws UsageError before any work when the format cannot hold the
+// The size of the output these options would write, from the topology alone: exact for GLB
+// and PLY, the .bin files plus a JSON of similar size for .gltf, an upper bound for OBJ (every
+// number at its longest).
+std::uint64_t predicted_output_bytes(const Tessellator& tessellator, const WriteOptions& options);
+
+// Writes the tessellation. Throws UsageError before any work when the prediction exceeds
+// options.max_output_bytes or the format cannot hold the
 // output (a GLB over kMaxGlbBytes, more vertices than 32-bit indices can name), OutputError when
 // the output cannot be written (the target is then untouched), Interrupted.
 WriteResult write_tessellation(const Tessellator& tessellator, const WriteOptions& options);
