@@ -19,5 +19,9 @@ struct Command {
 Command add_info_command(CLI::App& parent);
 // `fdtess tessellate INPUT -o OUTPUT [-d N] [--format F] ...` (tessellate_command.h).
 Command add_tessellate_command(CLI::App& parent);
+// `fdtess batch INPUT... --out-dir DIR [-j N] [tessellate options]` (batch_command.h).
+Command add_batch_command(CLI::App& parent);
+// `fdtess help [SUBCOMMAND]`: that subcommand's --help, or the top-level help.
+Command add_help_command(CLI::App& parent);
 
 }  // namespace fdtess::cli

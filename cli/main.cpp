@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
   const std::vector<fdtess::cli::Command> commands = {
       fdtess::cli::add_info_command(app),
       fdtess::cli::add_tessellate_command(app),
+      fdtess::cli::add_batch_command(app),
+      fdtess::cli::add_help_command(app),
   };
 
   try {

@@ -5,12 +5,14 @@
 #include <sys/stat.h>
 
 #include <chrono>
-#include <csignal>
+#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "interrupts.h"
+#include "tessellate_options.h"
 #include "io/read_input.h"
 #include "mesh/control_mesh.h"
 #include "mesh/topology_report.h"
@@ -22,21 +24,6 @@
 
 namespace fdtess::cli {
 namespace {
-
-volatile std::sig_atomic_t g_interrupted = 0;
-
-extern "C" void on_interrupt(int) { g_interrupted = 1; }
-
-// From here on SIGINT and SIGTERM ask the writer to stop (it removes the partial output); a
-// second one ends the process at once.
-void catch_interrupts() {
-  struct sigaction action {};
-  action.sa_handler = on_interrupt;
-  action.sa_flags = SA_RESETHAND;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-}
 
 // A device or FIFO, which has no extension to name a format.
 bool is_special_file(const std::string& path) {
@@ -90,18 +77,45 @@ void print_stats(const ControlMesh& control, const Tessellator& tessellator, int
   std::cerr << j.dump() << "\n";
 }
 
+// "0.42 s".
+std::string seconds_text(std::chrono::steady_clock::time_point since) {
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f s", s);
+  return text;
+}
+
+void say(const TessellateOptions& options, const std::string& line) {
+  if (options.verbose) std::cerr << "fdtess: " << line << "\n";
+}
+
+void say_plan(const TessellateOptions& options, const Tessellator& tessellator) {
+  if (!options.verbose) return;
+  const Tessellator::PatchCounts patches = tessellator.patch_counts();
+  const int n = tessellator.lattice_size();
+  say(options, "depth " + std::to_string(options.depth) + ": " +
+                   std::to_string(tessellator.faces()) + " patches (" +
+                   std::to_string(patches.regular) + " regular, " +
+                   std::to_string(patches.irregular) + " irregular) of " + std::to_string(n) +
+                   " x " + std::to_string(n) + " quads, on " + std::to_string(options.threads) +
+                   (options.threads == 1 ? " thread" : " threads"));
+}
+
 }  // namespace
 
 int run_tessellate(const TessellateOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const OutputFormat format = output_format(options);
-  std::optional<InputFormat> input_format;
-  if (!options.input_format.empty()) input_format = parse_input_format(options.input_format);
+  ReadOptions read;
+  if (!options.input_format.empty()) read.format = parse_input_format(options.input_format);
+  read.allow_external_paths = options.allow_external_paths;
 
-  PolygonSoup soup = read_input(options.input, input_format);
+  PolygonSoup soup = read_input(options.input, read);
   if (!options.quiet) print_warnings(soup, options.input);
   const BoundaryMode boundary =
       options.boundary.value_or(soup.boundary_tag.value_or(BoundaryMode::kEdgeAndCorner));
+  say(options, "read " + display_name(options.input) + ": " + std::to_string(soup.faces()) +
+                   " faces (" + seconds_text(start) + ")");
   const ControlMesh control = build_control_mesh(std::move(soup));
 
   TessellationOptions tess;
@@ -110,23 +124,37 @@ int run_tessellate(const TessellateOptions& options) {
   tess.normals = true;
   tess.threads = options.threads;
   const Tessellator tessellator(control, tess);
+  say_plan(options, tessellator);
 
+  ProgressBar bar("faces", progress_enabled(options.progress));
   WriteOptions write;
   write.path = options.output;
   write.format = format;
   write.triangles = options.triangles;
-  write.cancelled = [] { return g_interrupted != 0; };
+  write.max_output_bytes = options.max_output_bytes;
+  write.cancelled = [] { return interrupted(); };
+  if (bar.enabled())
+    write.progress = [&bar](std::uint64_t done, std::uint64_t total) { bar.update(done, total); };
   ignore_sigpipe();
   catch_interrupts();
+  const auto write_start = std::chrono::steady_clock::now();
   WriteResult written;
   try {
     written = write_tessellation(tessellator, write);
   } catch (const OutputClosed&) {
     return static_cast<int>(ExitCode::kOutputError);  // the reader is gone: nothing to tell
   } catch (const Interrupted&) {
+    bar.finish();
     std::cerr << "fdtess: interrupted\n";
     return static_cast<int>(ExitCode::kInterrupted);
   }
+  bar.finish();
+  say(options, "wrote " + (options.output == "-" ? std::string("<stdout>") : options.output) +
+                   " (" + output_format_name(format) + "): " + std::to_string(written.vertices) +
+                   " vertices, " + std::to_string(written.triangles) + " triangles, " +
+                   std::to_string(written.bytes) + " bytes" +
+                   (written.bounds_pass ? ", bounds found by a first pass" : "") + " (" +
+                   seconds_text(write_start) + ")");
   if (options.stats) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -136,12 +164,8 @@ int run_tessellate(const TessellateOptions& options) {
 }
 
 Command add_tessellate_command(CLI::App& parent) {
-  struct State {
-    TessellateOptions options;
-    std::string boundary;
-  };
-  auto state = std::make_shared<State>();
-  TessellateOptions& o = state->options;
+  auto flags = std::make_shared<TessellateFlags>();
+  TessellateOptions& o = flags->options;
   CLI::App* app = parent.add_subcommand(
       "tessellate", "Tessellate the limit surface of a control mesh into a .glb, .gltf, .obj or .ply");
   app->add_option("INPUT", o.input, "Input mesh: an .obj, .gltf or .glb file, or - for standard input")
@@ -149,33 +173,12 @@ Command add_tessellate_command(CLI::App& parent) {
   app->add_option("-o,--output", o.output,
                   "Output file (.glb, .gltf, .obj or .ply), or - for standard output")
       ->required();
-  app->add_option("-d,--depth", o.depth,
-                  "Subdivision depth: 2^depth x 2^depth quads per face (default " +
-                      std::to_string(kDefaultTessellateDepth) + ")")
-      ->check(CLI::Range(0, kMaxDepth));
-  app->add_option("--format", o.format,
-                  "Output format, instead of the output's extension (glb for standard output)")
-      ->check(CLI::IsMember({"glb", "gltf", "obj", "ply"}));
-  app->add_flag("--triangles", o.triangles, "OBJ and PLY: write two triangles per quad");
-  app->add_option("--boundary", state->boundary,
-                  "Boundary interpolation (default: the file's interpolateboundary tag, else "
-                  "edge-and-corner)")
-      ->check(CLI::IsMember({"edge-only", "edge-and-corner"}));
-  app->add_option("--input-format", o.input_format,
-                  "Read INPUT as this format instead of guessing from its name and content")
-      ->check(CLI::IsMember({"obj", "gltf", "glb"}));
-  app->add_flag("--stats", o.stats, "Print one JSON object of counts, time and memory on stderr");
-  app->add_flag("-q,--quiet", o.quiet, "Print no warnings");
   app->add_option("-j,--threads", o.threads,
                   "Tessellate on N threads (default 1); the output is byte-identical for every N")
-      ->check(CLI::Range(1, 256));
-  return {app, [state] {
-            TessellateOptions options = state->options;
-            if (!state->boundary.empty())
-              options.boundary = state->boundary == "edge-only" ? BoundaryMode::kEdgeOnly
-                                                                : BoundaryMode::kEdgeAndCorner;
-            return run_tessellate(options);
-          }};
+      ->check(CLI::Range(1, kMaxThreads));
+  add_report_options(*app, o.verbose, o.progress);
+  add_tessellate_options(*app, *flags);
+  return {app, [flags] { return run_tessellate(resolve(*flags)); }};
 }
 
 }  // namespace fdtess::cli

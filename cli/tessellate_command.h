@@ -5,11 +5,15 @@
 #include <string>
 
 #include "io/polygon_soup.h"
+#include "out/mesh_writer.h"
+#include "progress_bar.h"
 
 namespace fdtess::cli {
 
 // The depth when -d is not given: 8 x 8 quads per face, smooth at a glance and still small.
 inline constexpr int kDefaultTessellateDepth = 3;
+// Most threads -j takes: far more than any machine this runs on has cores.
+inline constexpr int kMaxThreads = 256;
 
 struct TessellateOptions {
   std::string input;         // a path, or "-" for standard input
@@ -22,6 +26,10 @@ struct TessellateOptions {
   bool stats = false;                    // one JSON line on standard error at the end
   bool quiet = false;                    // no warnings
   int threads = 1;                       // tessellation threads; the output is the same for all
+  bool allow_external_paths = false;     // glTF buffers outside the input's folder
+  std::uint64_t max_output_bytes = kDefaultMaxOutputBytes;  // refuse a larger predicted output
+  bool verbose = false;                  // a line on stderr per stage
+  ProgressMode progress = ProgressMode::kAuto;  // a bar over the faces written
 };
 
 // Runs `tessellate`. Returns the exit code; throws InputError, UsageError or OutputError. A reader

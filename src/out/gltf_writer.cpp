@@ -269,9 +269,11 @@ WriteResult write_glb(const Tessellator& tessellator, const WriteOptions& option
   OutputFile out(options.path);
   WriteResult result;
   result.bounds_pass = !out.seekable();
+  WorkMeter meter(options, (result.bounds_pass ? 2 : 1) * vertex_pass_faces(numbering) +
+                               numbering.range().size());
   std::vector<Bounds> first_pass;
   if (result.bounds_pass) {
-    first_pass.push_back(bounds_pass(tessellator, numbering, options.cancelled));
+    first_pass.push_back(bounds_pass(tessellator, numbering, meter.options().cancelled));
     std::vector<std::size_t> unused;
     l.json = json_head({l.part}, &first_pass, unused);
     l.json += glb_buffers(l.bin_chunk);
@@ -284,7 +286,8 @@ WriteResult write_glb(const Tessellator& tessellator, const WriteOptions& option
   write_header_words(out, {static_cast<std::uint32_t>(l.bin_chunk), kChunkBin});
   FileStream stream(out);
   Bounds bounds;
-  write_part_data(tessellator, numbering, l.part, stream, options.cancelled, bounds);
+  write_part_data(tessellator, numbering, l.part, stream, meter.options().cancelled, bounds);
+  meter.finish();
   static const char kZeros[4] = {};
   out.write(kZeros, l.bin_chunk - l.part.data_bytes());
 
@@ -349,8 +352,9 @@ std::vector<FaceRange> gltf_parts(const Tessellator& tessellator, std::uint64_t 
 }
 
 // Binary data in NAME.bin files; the JSON last, when the bounds are known.
-WriteResult write_gltf_external(const Tessellator& tessellator, const WriteOptions& options,
+WriteResult write_gltf_external(const Tessellator& tessellator, WorkMeter& meter,
                                 const std::vector<FaceRange>& ranges, OutputFile& json_out) {
+  const WriteOptions& options = meter.options();
   std::vector<Part> parts;
   std::vector<Bounds> bounds(ranges.size());
   std::vector<std::unique_ptr<OutputFile>> bins;
@@ -372,6 +376,7 @@ WriteResult write_gltf_external(const Tessellator& tessellator, const WriteOptio
   std::vector<std::size_t> unused;
   std::string json = json_head(parts, &bounds, unused);
   append(json, buffers, "]}\n");
+  meter.finish();
   json_out.write(json);
   result.bytes += json_out.size();
   for (auto& bin : bins) bin->commit();
@@ -380,8 +385,9 @@ WriteResult write_gltf_external(const Tessellator& tessellator, const WriteOptio
 }
 
 // Everything in the one stream: the buffers as base64 data URIs at the end of the JSON.
-WriteResult write_gltf_embedded(const Tessellator& tessellator, const WriteOptions& options,
+WriteResult write_gltf_embedded(const Tessellator& tessellator, WorkMeter& meter,
                                 const std::vector<FaceRange>& ranges, OutputFile& out) {
+  const WriteOptions& options = meter.options();
   std::vector<Part> parts;
   std::vector<Bounds> bounds;
   const QuadMesh& quads = tessellator.quad_mesh();
@@ -411,6 +417,7 @@ WriteResult write_gltf_embedded(const Tessellator& tessellator, const WriteOptio
     result.vertices += parts[p].vertices;
     result.triangles += numbering.triangle_count();
   }
+  meter.finish();
   out.write(std::string_view("]}\n"));
   result.bytes = out.size();
   out.commit();
@@ -421,11 +428,18 @@ WriteResult write_gltf_embedded(const Tessellator& tessellator, const WriteOptio
 
 WriteResult write_gltf(const Tessellator& tessellator, const WriteOptions& options) {
   const std::vector<FaceRange> ranges = gltf_parts(tessellator, options.max_buffer_bytes);
-  for (const FaceRange& r : ranges)  // the index-width check, before any work
-    make_part(LatticeNumbering(tessellator.quad_mesh(), tessellator.lattice_size(), r), 0);
+  std::uint64_t vertex_faces = 0, index_faces = 0;
+  for (const FaceRange& r : ranges) {  // the index-width check, before any work
+    const LatticeNumbering numbering(tessellator.quad_mesh(), tessellator.lattice_size(), r);
+    make_part(numbering, 0);
+    vertex_faces += vertex_pass_faces(numbering);
+    index_faces += r.size();
+  }
   OutputFile out(options.path);
-  WriteResult result = out.seekable() ? write_gltf_external(tessellator, options, ranges, out)
-                                      : write_gltf_embedded(tessellator, options, ranges, out);
+  WorkMeter meter(options, (out.seekable() ? vertex_faces : 2 * vertex_faces) + index_faces);
+  WriteResult result = out.seekable()
+                           ? write_gltf_external(tessellator, meter, ranges, out)
+                           : write_gltf_embedded(tessellator, meter, ranges, out);
   result.buffers = ranges.size();
   return result;
 }

@@ -94,8 +94,9 @@ WriteResult write_obj(const Tessellator& tessellator, const WriteOptions& option
             (options.triangles ? " triangles\n" : " quads\n"));
   TextChunk text(out);
   ObjVertexWriter vertices(text);
-  run_vertex_pass(tessellator, numbering, vertices, options.cancelled);
-  for_each_quad(numbering, options.cancelled,
+  WorkMeter meter(options, vertex_pass_faces(numbering) + numbering.range().size());
+  run_vertex_pass(tessellator, numbering, vertices, meter.options().cancelled);
+  for_each_quad(numbering, meter.options().cancelled,
                 [&](std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t d) {
                   if (options.triangles) {
                     text.done(put_face(put_face(text.end(), {a, b, c}), {a, c, d}));
@@ -103,6 +104,7 @@ WriteResult write_obj(const Tessellator& tessellator, const WriteOptions& option
                     text.done(put_face(text.end(), {a, b, c, d}));
                   }
                 });
+  meter.finish();
   text.flush();
   out.commit();
   WriteResult result;

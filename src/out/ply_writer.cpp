@@ -49,7 +49,8 @@ WriteResult write_ply(const Tessellator& tessellator, const WriteOptions& option
   OutputFile out(options.path);
   out.write(ply_header(numbering.vertex_count(), options.triangles ? 2 * quads : quads));
   PlyVertexWriter vertices(out);
-  run_vertex_pass(tessellator, numbering, vertices, options.cancelled);
+  WorkMeter meter(options, vertex_pass_faces(numbering) + numbering.range().size());
+  run_vertex_pass(tessellator, numbering, vertices, meter.options().cancelled);
 
   constexpr std::size_t kChunk = 1 << 16;
   std::vector<unsigned char> chunk(kChunk + 2 * 13);
@@ -61,7 +62,7 @@ WriteResult write_ply(const Tessellator& tessellator, const WriteOptions& option
       used += 4;
     }
   };
-  for_each_quad(numbering, options.cancelled,
+  for_each_quad(numbering, meter.options().cancelled,
                 [&](std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t d) {
                   if (options.triangles) {
                     face({a, b, c});
@@ -75,6 +76,7 @@ WriteResult write_ply(const Tessellator& tessellator, const WriteOptions& option
                   }
                 });
   out.write(chunk.data(), used);
+  meter.finish();
   out.commit();
   WriteResult result;
   result.vertices = numbering.vertex_count();

@@ -84,6 +84,23 @@ void check_cancelled(const std::function<bool()>& cancelled) {
   if (cancelled && cancelled()) throw Interrupted();
 }
 
+WorkMeter::WorkMeter(const WriteOptions& options, std::uint64_t total)
+    : counted_(options), progress_(options.progress), cancelled_(options.cancelled), total_(total) {
+  counted_.progress = nullptr;
+  counted_.cancelled = [this] {
+    if (progress_) progress_(done_, total_);
+    ++done_;
+    return cancelled_ && cancelled_();
+  };
+}
+
+void WorkMeter::finish() {
+  if (done_ != total_)
+    throw std::logic_error("the passes visited " + std::to_string(done_) + " faces, " +
+                           std::to_string(total_) + " expected");
+  if (progress_) progress_(done_, total_);
+}
+
 std::uint64_t run_vertex_pass(const Tessellator& tessellator, const LatticeNumbering& numbering,
                               VertexWriter& out, const std::function<bool()>& cancelled) {
   SelectingSink sink(numbering, out, cancelled);

@@ -44,6 +44,31 @@ struct Bounds {
 // Polls `cancelled` (which may be empty) and throws Interrupted when it says so.
 void check_cancelled(const std::function<bool()>& cancelled);
 
+// Counts the work of one write for WriteOptions::progress, a unit per face per pass, and polls
+// WriteOptions::cancelled. A writer makes one when it knows its passes and hands options() to
+// them: its `cancelled` counts a face, reports the faces done before it, then polls. finish()
+// checks that the passes made `total` polls and reports done == total.
+class WorkMeter {
+ public:
+  WorkMeter(const WriteOptions& options, std::uint64_t total);
+  WorkMeter(const WorkMeter&) = delete;
+  WorkMeter& operator=(const WorkMeter&) = delete;
+  const WriteOptions& options() const { return counted_; }
+  void finish();
+
+ private:
+  WriteOptions counted_;
+  std::function<void(std::uint64_t, std::uint64_t)> progress_;
+  std::function<bool()> cancelled_;
+  std::uint64_t done_ = 0, total_;
+};
+
+// Faces a vertex pass over the numbering visits (those of its range and each importing owner);
+// an index pass visits those of the range.
+inline std::uint64_t vertex_pass_faces(const LatticeNumbering& numbering) {
+  return numbering.range().size() + numbering.imports().size();
+}
+
 // Runs the tessellator over the numbering's faces and hands the owned samples to `out`.
 // Returns the number of vertices written, which is numbering.vertex_count().
 std::uint64_t run_vertex_pass(const Tessellator& tessellator, const LatticeNumbering& numbering,
