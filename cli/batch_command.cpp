@@ -96,6 +96,29 @@ std::string seconds_since(Clock::time_point since) {
   return text;
 }
 
+// What a child killed by a signal leaves of its output: the temporaries of OutputFile
+// (out/output_file.h), NAME.tmp.XXXXXX, and for .gltf those of its NAME.bin, NAME-1.bin, ...
+void remove_leftovers(const std::string& output) {
+  const fs::path path(output);
+  const std::string name = path.filename().string(), stem = path.stem().string();
+  auto is_part = [&](const std::string& base) {
+    if (base == name || base == stem + ".bin") return true;
+    const std::string head = stem + "-", tail = ".bin";
+    if (base.size() <= head.size() + tail.size() || base.rfind(head, 0) != 0 ||
+        base.compare(base.size() - tail.size(), tail.size(), tail) != 0)
+      return false;
+    const std::string digits = base.substr(head.size(), base.size() - head.size() - tail.size());
+    return digits.find_first_not_of("0123456789") == std::string::npos;
+  };
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(path.parent_path().empty() ? "." : path.parent_path(), ec)) {
+    const std::string file = entry.path().filename().string();
+    const std::size_t at = file.rfind(".tmp.");
+    if (at != std::string::npos && file.size() == at + 5 + 6 && is_part(file.substr(0, at)))
+      fs::remove(entry.path(), ec);
+  }
+}
+
 // A path that could read as an option gets "./" in front.
 std::string as_operand(const std::string& path) { return path.rfind('-', 0) == 0 ? "./" + path : path; }
 
@@ -166,6 +189,7 @@ void Batch::launch(const BatchJob& job) {
 }
 
 void Batch::line_from(Running& r, const std::string& line) {
+  if (stopping_ && line == "fdtess: interrupted") return;  // the summary says it once
   if (options_.tessellate.stats && !line.empty() && line[0] == '{') {
     r.stats = nlohmann::ordered_json::parse(line, nullptr, false);
     if (!r.stats.is_discarded()) return;
@@ -209,6 +233,7 @@ void Batch::ended(Running& r) {
   }
   std::string error = r.last_error;
   if (signal) {
+    remove_leftovers(job.output);
     error = job.input + ": killed by signal " + std::to_string(signal) + " (" +
             ::strsignal(signal) + (signal == SIGKILL ? "; out of memory?" : "") + ")";
     message("fdtess: " + error);
@@ -278,7 +303,7 @@ int run_batch(const BatchOptions& options) {
       options.tessellate.format.empty() ? OutputFormat::kGlb : parse_output_format(options.tessellate.format);
   const std::vector<BatchJob> jobs =
       find_batch_jobs(options.inputs, options.out_dir, std::string(".") + output_format_name(format));
-  if (jobs.empty()) throw InputError("", "", "no .obj, .gltf or .glb file in the inputs");
+  if (jobs.empty()) throw InputError("batch", "", "no .obj, .gltf or .glb file in the inputs");
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
   if (ec) throw OutputError(options.out_dir + ": " + ec.message());

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <system_error>
 
 namespace fdtess::cli {
@@ -64,17 +65,17 @@ std::vector<BatchJob> find_batch_jobs(const std::vector<std::string>& arguments,
                                         (ec ? ec.message() : "No such file or directory")});
     }
   }
-  // Two inputs for one output: the first keeps it; a repeat of the same pair is dropped.
+  // A repeat of the same pair is dropped; of two inputs for one output the first keeps it.
+  const auto normal = [](const std::string& p) { return fs::path(p).lexically_normal().string(); };
+  std::set<std::pair<std::string, std::string>> seen;
   std::map<std::string, std::string> writer_of;
   std::vector<BatchJob> unique;
   for (BatchJob& job : jobs) {
+    if (!seen.emplace(normal(job.input), normal(job.output)).second) continue;
     if (job.error.empty()) {
-      const auto [it, fresh] = writer_of.emplace(fs::path(job.output).lexically_normal().string(),
-                                                 fs::path(job.input).lexically_normal().string());
-      if (!fresh) {
-        if (it->second == fs::path(job.input).lexically_normal().string()) continue;
+      const auto [it, fresh] = writer_of.emplace(normal(job.output), job.input);
+      if (!fresh)
         job.error = job.input + ": its output " + job.output + " is also the output of " + it->second;
-      }
     }
     unique.push_back(std::move(job));
   }

@@ -15,7 +15,9 @@ Command add_help_command(CLI::App& parent) {
   CLI::App* top = &parent;
   return {app, [top, name] {
             if (name->empty()) {
-              std::cout << top->help();
+              // Not top->help(), which describes the subcommand chosen: this one.
+              std::cout << top->get_formatter()->make_help(top, top->get_name(),
+                                                           CLI::AppFormatMode::Normal);
             } else {
               CLI::App* sub = nullptr;
               try {
