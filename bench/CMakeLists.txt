@@ -9,3 +9,7 @@ find_library(OSD_CPU_LIBRARY NAMES osdCPU REQUIRED)
 add_executable(osd_uniform osd_uniform.cpp)
 target_include_directories(osd_uniform SYSTEM PRIVATE ${OSD_INCLUDE_DIR})
 target_link_libraries(osd_uniform PRIVATE ${OSD_CPU_LIBRARY})
+
+# Draco output against the uncompressed GLB and gltf-transform (bench/draco_vs_depth.sh).
+add_executable(draco_bench draco_bench.cpp)
+target_link_libraries(draco_bench PRIVATE fdtess_core)

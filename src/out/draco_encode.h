@@ -1,0 +1,42 @@
+#pragma once
+// One chunk through the Draco library: encoded with explicit position quantization (the grid
+// shared by every chunk of a surface), then decoded once, for the bounds of what a reader will
+// get and to check that the chunk comes back whole.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "out/draco_chunks.h"
+#include "out/draco_writer.h"
+#include "out/vertex_stream.h"
+
+namespace fdtess {
+
+// Draco unique attribute ids, as named by the extension's "attributes".
+inline constexpr int kDracoPositionId = 0;
+inline constexpr int kDracoNormalId = 1;
+
+// A quantization grid: positions map to integers over [origin, origin + range] in each axis.
+struct DracoGrid {
+  std::array<float, 3> origin{};
+  float range = 1;
+};
+
+// The grid of the whole surface: its bounds' minimum, and their largest extent (1 when the
+// surface is a single point).
+DracoGrid draco_grid(const Bounds& surface);
+
+struct EncodedChunk {
+  std::vector<char> bytes;
+  std::uint64_t vertices = 0, triangles = 0;  // decoded
+  Bounds bounds;                              // of the decoded positions
+};
+
+// Encodes `mesh` into `out`. Throws OutputError when Draco fails, or when the decoded chunk
+// lacks triangles or vertices. It may have a few more vertices: edgebreaker gives a vertex
+// where the chunk's triangles meet in several fans (a bowtie) a point per fan, all at the same
+// position.
+void encode_chunk(const ChunkMesh& mesh, const DracoGrid& grid, const DracoOptions& options,
+                  EncodedChunk& out);
+
+}  // namespace fdtess
