@@ -186,14 +186,27 @@ tinygltf::Model run_tinygltf(std::span<const std::uint8_t> bytes, bool binary,
   return model;
 }
 
+// The JSON as tinygltf must see it: URIs checked (or, where allowed, absolute paths made
+// relative to the base folder, which tinygltf always prepends) and Draco indices removed.
+// Nothing when it needs no edit.
+std::optional<std::string> prepared_json(std::string_view json, const GltfSource& source) {
+  std::optional<std::string> edited;
+  if (!source.allow_external_paths)
+    check_gltf_uris(json, source.base_dir, message_name(source.name));
+  else
+    edited = with_absolute_paths_relative(json, source.base_dir);
+  if (auto without = without_draco_indices(edited ? std::string_view(*edited) : json))
+    edited = std::move(without);
+  return edited;
+}
+
 tinygltf::Model load_model(std::span<const std::uint8_t> bytes, const GltfSource& source,
                            std::vector<std::string>& warnings) {
   const bool binary = source.container == GltfContainer::kBinary ||
                       (bytes.size() >= 4 && load<std::uint32_t>(bytes.data()) == kGlbMagic);
   if (!binary) {
     const std::string_view json(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-    if (!source.allow_external_paths) check_gltf_uris(json, source.base_dir, message_name(source.name));
-    const std::optional<std::string> edited = without_draco_indices(json);
+    const std::optional<std::string> edited = prepared_json(json, source);
     if (!edited) return run_tinygltf(bytes, false, source, warnings);
     return run_tinygltf(std::span(reinterpret_cast<const std::uint8_t*>(edited->data()), edited->size()),
                         false, source, warnings);
@@ -201,8 +214,7 @@ tinygltf::Model load_model(std::span<const std::uint8_t> bytes, const GltfSource
   check_glb(bytes, message_name(source.name));
   const std::string_view json(reinterpret_cast<const char*>(bytes.data()) + 20,
                               load<std::uint32_t>(bytes.data() + 12));
-  if (!source.allow_external_paths) check_gltf_uris(json, source.base_dir, message_name(source.name));
-  const std::optional<std::string> edited = without_draco_indices(json);
+  const std::optional<std::string> edited = prepared_json(json, source);
   if (!edited) return run_tinygltf(bytes, true, source, warnings);
   return run_tinygltf(replace_glb_json(bytes, *edited), true, source, warnings);
 }

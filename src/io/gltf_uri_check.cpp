@@ -86,4 +86,26 @@ void check_gltf_uris(std::string_view json, const std::string& base_dir, const s
   }
 }
 
+std::optional<std::string> with_absolute_paths_relative(std::string_view json,
+                                                        const std::string& base_dir) {
+  nlohmann::json doc = nlohmann::json::parse(json, nullptr, false);
+  if (doc.is_discarded() || !doc.is_object()) return std::nullopt;
+  std::error_code ec;
+  const fs::path base = fs::absolute(base_dir.empty() ? fs::path(".") : fs::path(base_dir), ec);
+  bool edited = false;
+  for (const char* kind : {"buffers", "images"}) {
+    const auto list = doc.find(kind);
+    if (list == doc.end() || !list->is_array()) continue;
+    for (nlohmann::json& entry : *list) {
+      if (!entry.is_object() || !entry.contains("uri") || !entry["uri"].is_string()) continue;
+      const fs::path path = percent_decoded(entry["uri"].get<std::string>());
+      if (!path.is_absolute()) continue;
+      entry["uri"] = path.lexically_relative(base).generic_string();
+      edited = true;
+    }
+  }
+  if (!edited) return std::nullopt;
+  return doc.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 }  // namespace fdtess

@@ -324,6 +324,10 @@ std::size_t ObjParser::read_numbers(Fields& fields, std::span<double> keep, std:
     if (!value) fail(where() + " is not a number");
     if (count < keep.size()) {
       if (!std::isfinite(*value)) fail(where() + " is not a finite number");
+      // The outputs store float32; the limit surface stays within the control points' hull,
+      // so a control point that fits keeps every output coordinate finite.
+      if (std::abs(*value) > std::numeric_limits<float>::max())
+        fail(where() + " is beyond float32's range (3.4e38), which the output stores");
       keep[count] = *value;
     }
     ++count;

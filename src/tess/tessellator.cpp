@@ -53,6 +53,39 @@ class SpanBuffer {
   Vec3r normals_buf_[kSpanCapacity];
 };
 
+// "line 12" (or "mesh 0 primitive 1") for face f of the control mesh, else "face f".
+std::string face_place(const PolygonSoup& soup, std::size_t f) {
+  if (f < soup.face_origin.size() && !soup.face_origin[f].empty()) return soup.face_origin[f];
+  return "face " + std::to_string(f);
+}
+
+// The tessellator's buffers are sized for the largest valence, which must stay bounded: a
+// vertex with more edges, or (when the mesh is refined once first) a face with more corners,
+// whose centre becomes a vertex of that valence, is refused with its place named.
+void check_valences(const ControlMesh& control, bool refined) {
+  const SurfaceMesh& m = control.mesh;
+  for (VertexIndex v : m.vertices()) {
+    const auto degree = static_cast<std::size_t>(m.degree(v));
+    if (degree <= static_cast<std::size_t>(kMaxValence)) continue;
+    HalfedgeIndex h = m.halfedge(v);
+    if (m.is_border(h)) h = m.opposite(h);
+    throw InputError(control.soup.source, face_place(control.soup, m.face(h)),
+                     "the face's vertex " + std::to_string(static_cast<std::size_t>(v)) +
+                         " has " + std::to_string(degree) + " edges; at most " +
+                         std::to_string(kMaxValence) + " are supported");
+  }
+  if (!refined) return;
+  for (FaceIndex f : m.faces()) {
+    const auto corners = static_cast<std::size_t>(m.degree(f));
+    if (corners <= static_cast<std::size_t>(kMaxValence)) continue;
+    throw InputError(control.soup.source, face_place(control.soup, f),
+                     "the face has " + std::to_string(corners) +
+                         " corners, and its centre after one Catmull-Clark step would have as "
+                         "many edges; at most " + std::to_string(kMaxValence) +
+                         " are supported (split the face)");
+  }
+}
+
 }  // namespace
 
 Tessellator::Tessellator(const ControlMesh& control, const TessellationOptions& options)
@@ -62,6 +95,7 @@ Tessellator::Tessellator(const ControlMesh& control, const TessellationOptions& 
     throw UsageError("depth " + std::to_string(options.depth) + " is out of range 0.." + std::to_string(kMaxDepth));
   if (!quads && options.depth < 1)
     throw UsageError("depth 0 needs an all-quad mesh: this mesh has non-quad faces, which take one subdivision level");
+  check_valences(control, !quads);
   quads_ = make_quad_mesh(control, options.boundary);
   face_depth_ = quads ? options.depth : options.depth - 1;
   for (VertexIndex v : quads_.mesh.vertices())
