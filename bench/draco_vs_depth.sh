@@ -5,7 +5,7 @@
 # to dozens.
 #
 #   bench/draco_vs_depth.sh [--depths "3 4 5 6"] [--rss-depths "5 6 7 8 9"]
-#                           [--gltf-transform-max-depth D]
+#                           [--gltf-transform-max-depth D] [--bench PATH]
 #
 # Builds build-bench/ (Release, FDTESS_BUILD_BENCH=ON) and runs bench/draco_bench (the library's
 # write_tessellation, timed around the write) and tests/gltf-transform's CLI (scripts/setup
@@ -20,19 +20,23 @@ build="$root/build-bench"
 depths="3 4 5 6"
 rss_depths="5 6 7 8 9"
 gt_max_depth=8
+bench=""  # --bench: a draco_bench already built, instead of building build-bench/
 
 while (($#)); do
   case "$1" in
     --depths) depths="$2"; shift 2 ;;
     --rss-depths) rss_depths="$2"; shift 2 ;;
     --gltf-transform-max-depth) gt_max_depth="$2"; shift 2 ;;
-    *) sed -n '7,8p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2 ;;
+    --bench) bench="$2"; shift 2 ;;
+    *) sed -n '6,7p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2 ;;
   esac
 done
 
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DFDTESS_BUILD_BENCH=ON -DFDTESS_BUILD_TESTS=OFF >/dev/null
-cmake --build "$build" -j2 --target draco_bench >/dev/null
-bench="$build/bench/draco_bench"
+if [ -z "$bench" ]; then
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DFDTESS_BUILD_BENCH=ON -DFDTESS_BUILD_TESTS=OFF >/dev/null
+  cmake --build "$build" -j2 --target draco_bench >/dev/null
+  bench="$build/bench/draco_bench"
+fi
 gltf_transform=(node "$root/tests/gltf-transform/node_modules/@gltf-transform/cli/bin/cli.js")
 [ -f "${gltf_transform[1]}" ] || { echo "draco_vs_depth.sh: run scripts/setup (gltf-transform)" >&2; exit 1; }
 
@@ -40,6 +44,7 @@ tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 json() { sed -n "s/.*\"$2\":\([0-9.]*\).*/\1/p" <<<"$1"; }
 mib() { awk -v b="$1" 'BEGIN { printf "%.1f", b / 1048576 }'; }
+kib() { awk -v b="$1" 'BEGIN { printf "%.1f", b / 1024 }'; }
 # Runs a command under time -v; sets seconds and rss_kib from its report.
 timed() {
   /usr/bin/time -v "$@" >"$tmp/out.txt" 2>"$tmp/time.txt"
@@ -52,9 +57,9 @@ gt_draco() {
     --decode-speed 3 --quantize-position 14 --quantize-normal 10
 }
 
-echo "## sizes and throughput (MiB = 2^20 bytes; throughput: output vertices per second)"
+echo "## sizes and throughput (KiB = 2^10 bytes; throughput: output vertices per second)"
 echo
-echo "| mesh | depth | vertices | chunks | .glb MiB | Draco MiB | ratio | fdtess Draco s | Mvert/s | gltf-transform draco MiB | its s |"
+echo "| mesh | depth | vertices | chunks | .glb KiB | Draco KiB | ratio | fdtess Draco s | Mvert/s | gltf-transform draco KiB | its s |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
 for mesh in "$root"/data/*.obj; do
   name="$(basename "$mesh" .obj)"
@@ -64,10 +69,10 @@ for mesh in "$root"/data/*.obj; do
     gt_draco "$tmp/plain.glb" "$tmp/gt.glb"
     v=$(json "$draco" vertices); s=$(json "$draco" seconds)
     printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$name" "$d" "$v" \
-      "$(json "$draco" chunks)" "$(mib "$(json "$plain" bytes)")" "$(mib "$(json "$draco" bytes)")" \
+      "$(json "$draco" chunks)" "$(kib "$(json "$plain" bytes)")" "$(kib "$(json "$draco" bytes)")" \
       "$(awk -v a="$(json "$plain" bytes)" -v b="$(json "$draco" bytes)" 'BEGIN { printf "%.1f", a / b }')" \
       "$s" "$(awk -v v="$v" -v s="$s" 'BEGIN { printf "%.2f", v / s / 1e6 }')" \
-      "$(mib "$(stat -c %s "$tmp/gt.glb")")" "$seconds"
+      "$(kib "$(stat -c %s "$tmp/gt.glb")")" "$seconds"
     rm -f "$tmp"/*.glb
   done
 done
