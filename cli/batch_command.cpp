@@ -85,7 +85,7 @@ class Batch {
   std::size_t total_;
   std::vector<std::unique_ptr<Running>> running_;
   std::size_t counts_[4] = {};
-  std::size_t done_ = 0;
+  std::size_t done_ = 0;  // converted, failed or skipped
   bool stopping_ = false;
 };
 
@@ -140,7 +140,7 @@ std::vector<std::string> Batch::child_arguments(const BatchJob& job) const {
 void Batch::record(const BatchJob& job, Outcome outcome, const nlohmann::ordered_json& stats,
                    int exit_code, const std::string& error) {
   ++counts_[static_cast<int>(outcome)];
-  ++done_;
+  if (outcome != Outcome::kInterrupted) ++done_;  // an interrupted input is still to do
   if (!options_.tessellate.stats) return;
   nlohmann::ordered_json j = {{"input", job.input}, {"output", job.output}, {"status", outcome_name(outcome)}};
   if (outcome == Outcome::kFailed || outcome == Outcome::kInterrupted) {
@@ -288,7 +288,7 @@ int Batch::finish() {
                         std::to_string(count(Outcome::kFailed)) + " failed, " +
                         std::to_string(count(Outcome::kSkipped)) + " skipped";
   if (stopping_) {
-    summary += ", " + std::to_string(total_ - done_ + count(Outcome::kInterrupted)) + " not done";
+    summary += ", " + std::to_string(total_ - done_) + " not done";
     std::cerr << "fdtess: batch interrupted: " << summary << "\n";
     return static_cast<int>(ExitCode::kInterrupted);
   }
