@@ -1,5 +1,6 @@
 #include "out/gltf_writer.h"
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <memory>
@@ -12,6 +13,7 @@
 #include "out/output_file.h"
 #include "out/vertex_stream.h"
 #include "util/error.h"
+#include "util/ordered_pipeline.h"
 
 namespace fdtess {
 namespace {
@@ -182,27 +184,100 @@ class BinaryVertexWriter : public VertexWriter {
   std::vector<unsigned char> bytes_;
 };
 
-// The index pass: two counter-clockwise triangles per lattice quad, (a, b, c) and (a, c, d).
-void write_indices(const LatticeNumbering& numbering, int index_bytes, ByteStream& out,
-                   const std::function<bool()>& cancelled) {
+// Stores the two counter-clockwise triangles of a lattice quad, (a, b, c) and (a, c, d), at p.
+unsigned char* put_quad(unsigned char* p, int index_bytes, std::uint64_t a, std::uint64_t b,
+                        std::uint64_t c, std::uint64_t d) {
+  for (std::uint64_t v : {a, b, c, a, c, d}) {
+    if (index_bytes == 2)
+      store_le16(p, static_cast<std::uint16_t>(v));
+    else
+      store_le32(p, static_cast<std::uint32_t>(v));
+    p += index_bytes;
+  }
+  return p;
+}
+
+// The index pass on one thread.
+void write_indices_serially(const LatticeNumbering& numbering, int index_bytes, ByteStream& out,
+                            const std::function<bool()>& cancelled) {
   constexpr std::size_t kChunk = 1 << 16;
   std::vector<unsigned char> chunk(kChunk + 6 * 4);
   std::size_t used = 0;
-  auto put = [&](std::uint64_t v) {
-    if (index_bytes == 2)
-      store_le16(chunk.data() + used, static_cast<std::uint16_t>(v));
-    else
-      store_le32(chunk.data() + used, static_cast<std::uint32_t>(v));
-    used += static_cast<std::size_t>(index_bytes);
-  };
   for_each_quad(numbering, cancelled, [&](std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t d) {
-    put(a), put(b), put(c), put(a), put(c), put(d);
+    used = static_cast<std::size_t>(put_quad(chunk.data() + used, index_bytes, a, b, c, d) - chunk.data());
     if (used >= kChunk) {
       out.write(chunk.data(), used);
       used = 0;
     }
   });
   out.write(chunk.data(), used);
+}
+
+// A block of the index pass: rows of consecutive faces, encoded on a worker thread.
+struct IndexBlock {
+  struct Rows {
+    std::uint32_t face;
+    int begin, end;
+  };
+  std::vector<Rows> rows;
+  std::vector<unsigned char> bytes;
+  std::vector<std::uint64_t> below, above;
+  int faces_begun = 0;
+};
+
+// The index pass on `threads` threads: blocks of about kBlockQuads quads are encoded in
+// parallel and written in order, so the bytes are those of the serial pass.
+void write_indices_in_parallel(const LatticeNumbering& numbering, int index_bytes, ByteStream& out,
+                               const std::function<bool()>& cancelled, int threads) {
+  constexpr std::size_t kBlockQuads = std::size_t{1} << 16;
+  const int n = numbering.size();
+  const std::size_t rows_per_block = std::max<std::size_t>(1, kBlockQuads / static_cast<std::size_t>(n));
+  std::uint32_t face = numbering.range().first;
+  int row = 0;
+  ordered_pipeline<IndexBlock>(
+      threads,
+      [&](IndexBlock& block) {
+        block.rows.clear();
+        block.faces_begun = 0;
+        std::size_t rows = 0;
+        while (face < numbering.range().last && rows < rows_per_block) {
+          const int take = static_cast<int>(std::min<std::size_t>(rows_per_block - rows, static_cast<std::size_t>(n - row)));
+          block.rows.push_back({face, row, row + take});
+          if (row == 0) ++block.faces_begun;
+          rows += static_cast<std::size_t>(take);
+          row += take;
+          if (row == n) {
+            row = 0;
+            ++face;
+          }
+        }
+        return !block.rows.empty();
+      },
+      [&](IndexBlock& block) {
+        block.below.resize(static_cast<std::size_t>(n) + 1);
+        block.above.resize(static_cast<std::size_t>(n) + 1);
+        std::size_t quads = 0;
+        for (const IndexBlock::Rows& r : block.rows) quads += static_cast<std::size_t>(r.end - r.begin) * n;
+        block.bytes.resize(quads * 6 * static_cast<std::size_t>(index_bytes));
+        unsigned char* p = block.bytes.data();
+        for (const IndexBlock::Rows& r : block.rows)
+          for_each_quad_in_rows(numbering, r.face, r.begin, r.end, block.below, block.above,
+                                [&](std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t d) {
+                                  p = put_quad(p, index_bytes, a, b, c, d);
+                                });
+      },
+      [&](IndexBlock& block) {
+        for (int f = 0; f < block.faces_begun; ++f) check_cancelled(cancelled);
+        out.write(block.bytes.data(), block.bytes.size());
+      });
+}
+
+void write_indices(const LatticeNumbering& numbering, int index_bytes, ByteStream& out,
+                   const std::function<bool()>& cancelled, int threads) {
+  if (threads > 1)
+    write_indices_in_parallel(numbering, index_bytes, out, cancelled, threads);
+  else
+    write_indices_serially(numbering, index_bytes, out, cancelled);
 }
 
 Bounds bounds_pass(const Tessellator& tessellator, const LatticeNumbering& numbering,
@@ -217,7 +292,7 @@ void write_part_data(const Tessellator& tessellator, const LatticeNumbering& num
                      Bounds& bounds) {
   BinaryVertexWriter vertices(&out);
   run_vertex_pass(tessellator, numbering, vertices, cancelled);
-  write_indices(numbering, part.index_bytes, out, cancelled);
+  write_indices(numbering, part.index_bytes, out, cancelled, tessellator.threads());
   bounds = vertices.bounds;
 }
 

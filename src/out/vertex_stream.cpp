@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "tess/parallel_tessellation.h"
+
 namespace fdtess {
 namespace {
 
@@ -52,6 +54,13 @@ class SelectingSink : public SampleSink {
       if (run_.size() == kRunCapacity) flush();
     }
   }
+  // Vertices selected elsewhere (OwnedSamples), after those held.
+  void pass_on(std::span<const FloatVertex> run) {
+    flush();
+    if (run.empty()) return;
+    out_.vertices(run);
+    written_ += run.size();
+  }
   void flush() {
     if (run_.empty()) return;
     out_.vertices(run_);
@@ -68,6 +77,51 @@ class SelectingSink : public SampleSink {
   std::vector<FloatVertex> run_;
   std::uint64_t written_ = 0;
 };
+
+// SelectingSink's work for the faces of the range, done on a worker thread for one chunk of
+// rows: the owned samples, as floats, in order. Progress and cancellation are the caller's, in
+// chunk order (faces_begun).
+class OwnedSamples : public ChunkSink {
+ public:
+  OwnedSamples(const LatticeNumbering& numbering, std::size_t capacity) : numbering_(numbering) {
+    run.reserve(capacity);
+  }
+  void clear() override {
+    run.clear();
+    faces_begun = 0;
+  }
+  void begin_face(std::uint32_t face, int size) override {
+    if (size != numbering_.size() || !numbering_.range().contains(face))
+      throw std::logic_error("tessellator and numbering disagree on face " + std::to_string(face));
+    ++faces_begun;
+  }
+  void samples(const SampleSpan& s) override {
+    for (int k = 0; k < s.count; ++k)
+      if (numbering_.owns(s.face, s.first + k, s.row))
+        run.push_back(to_float(s.positions[k], s.normals ? &s.normals[k] : nullptr));
+  }
+
+  std::vector<FloatVertex> run;
+  int faces_begun = 0;
+
+ private:
+  const LatticeNumbering& numbering_;
+};
+
+void run_range_in_parallel(const Tessellator& tessellator, const LatticeNumbering& numbering,
+                           SelectingSink& sink, const std::function<bool()>& cancelled) {
+  ParallelOptions options;
+  options.threads = tessellator.threads();
+  const std::size_t capacity = options.samples_per_chunk + numbering.size() + 1;
+  run_parallel_chunks(
+      tessellator, options, numbering.range().first, numbering.range().last,
+      [&] { return std::make_unique<OwnedSamples>(numbering, capacity); },
+      [&](ChunkSink& chunk) {
+        const auto& owned = static_cast<const OwnedSamples&>(chunk);
+        for (int f = 0; f < owned.faces_begun; ++f) check_cancelled(cancelled);
+        sink.pass_on(owned.run);
+      });
+}
 
 }  // namespace
 
@@ -110,7 +164,10 @@ std::uint64_t run_vertex_pass(const Tessellator& tessellator, const LatticeNumbe
     tessellator.run(sink, imp.face, imp.face + 1);
   }
   sink.select(0);
-  tessellator.run(sink, numbering.range().first, numbering.range().last);
+  if (tessellator.threads() > 1)
+    run_range_in_parallel(tessellator, numbering, sink, cancelled);
+  else
+    tessellator.run(sink, numbering.range().first, numbering.range().last);
   sink.flush();
   if (sink.written() != numbering.vertex_count())
     throw std::logic_error("vertex pass wrote " + std::to_string(sink.written()) + " vertices, " +

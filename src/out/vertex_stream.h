@@ -74,9 +74,26 @@ inline std::uint64_t vertex_pass_faces(const LatticeNumbering& numbering) {
 std::uint64_t run_vertex_pass(const Tessellator& tessellator, const LatticeNumbering& numbering,
                               VertexWriter& out, const std::function<bool()>& cancelled);
 
-// Calls quad(a, b, c, d) for every lattice quad of the numbering's faces, in face order, then
+// Calls quad(a, b, c, d) for the lattice quads of rows [row_begin, row_end) of `face`,
 // row-major: the corners (i, j), (i+1, j), (i+1, j+1), (i, j+1), counter-clockwise like the
-// face. Indices are relative to the numbering. Two rows of indices are kept, O(N).
+// face. Indices are relative to the numbering. `below` and `above` are scratch rows of
+// numbering.size() + 1 entries.
+template <class Quad>
+void for_each_quad_in_rows(const LatticeNumbering& numbering, std::uint32_t face, int row_begin,
+                           int row_end, std::vector<std::uint64_t>& below,
+                           std::vector<std::uint64_t>& above, Quad&& quad) {
+  const int n = numbering.size();
+  const LatticeNumbering::FaceIndices indices(numbering, face);
+  for (int i = 0; i <= n; ++i) below[i] = indices.index(i, row_begin);
+  for (int j = row_begin; j < row_end; ++j) {
+    for (int i = 0; i <= n; ++i) above[i] = indices.index(i, j + 1);
+    for (int i = 0; i < n; ++i) quad(below[i], below[i + 1], above[i + 1], above[i]);
+    below.swap(above);
+  }
+}
+
+// Calls quad(a, b, c, d) for every lattice quad of the numbering's faces, in face order, then
+// as for_each_quad_in_rows. Two rows of indices are kept, O(N).
 template <class Quad>
 void for_each_quad(const LatticeNumbering& numbering, const std::function<bool()>& cancelled,
                    Quad&& quad) {
@@ -85,13 +102,7 @@ void for_each_quad(const LatticeNumbering& numbering, const std::function<bool()
   const FaceRange range = numbering.range();
   for (std::uint32_t f = range.first; f < range.last; ++f) {
     check_cancelled(cancelled);
-    const LatticeNumbering::FaceIndices face(numbering, f);
-    for (int i = 0; i <= n; ++i) below[i] = face.index(i, 0);
-    for (int j = 0; j < n; ++j) {
-      for (int i = 0; i <= n; ++i) above[i] = face.index(i, j + 1);
-      for (int i = 0; i < n; ++i) quad(below[i], below[i + 1], above[i + 1], above[i]);
-      below.swap(above);
-    }
+    for_each_quad_in_rows(numbering, f, 0, n, below, above, quad);
   }
 }
 

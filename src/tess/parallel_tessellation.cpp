@@ -1,12 +1,12 @@
 #include "tess/parallel_tessellation.h"
 
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_pipeline.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <memory>
 #include <vector>
+
+#include "util/ordered_pipeline.h"
 
 namespace fdtess {
 namespace {
@@ -17,15 +17,16 @@ struct Band {
 };
 
 // What a worker produced for one chunk: the sink calls, recorded for in-order replay.
-class RecordingSink : public SampleSink {
+class RecordingSink : public ChunkSink {
  public:
+  explicit RecordingSink(std::size_t samples) : samples_(samples) {}
   // Chunks are reused, so after the first round nothing here allocates or page-faults.
-  void reset(std::size_t samples) {
+  void clear() override {
     events_.clear();
     positions_.clear();
     normals_.clear();
-    positions_.reserve(samples);
-    normals_.reserve(samples);
+    positions_.reserve(samples_);
+    normals_.reserve(samples_);
   }
   void begin_face(std::uint32_t face, int size) override { events_.push_back({Kind::kBegin, face, size, 0, 0, 0}); }
   void samples(const SampleSpan& s) override {
@@ -57,6 +58,7 @@ class RecordingSink : public SampleSink {
     int a, b, count;  // begin: a = size; span: a = row, b = first
     std::size_t offset;
   };
+  std::size_t samples_;
   std::vector<Event> events_;
   std::vector<Vec3r> positions_, normals_;
   bool has_normals_ = false;
@@ -64,7 +66,7 @@ class RecordingSink : public SampleSink {
 
 struct Chunk {
   std::vector<Band> bands;
-  RecordingSink recording;
+  std::unique_ptr<ChunkSink> sink;
 };
 
 // Cuts the run into chunks of about `budget` samples, rows of one face at a time.
@@ -73,11 +75,9 @@ class ChunkSource {
   ChunkSource(const Tessellator& t, std::size_t budget, std::size_t first, std::size_t last)
       : faces_(last), rows_(t.lattice_size() + 1), budget_(std::max<std::size_t>(budget, 1)), face_(first) {}
 
-  // A chunk overshoots the budget by less than one row.
-  std::size_t most_samples() const { return budget_ + static_cast<std::size_t>(rows_); }
-
   bool next(Chunk& chunk) {
     chunk.bands.clear();
+    if (face_ >= faces_) return false;
     std::size_t samples = 0;
     while (face_ < faces_ && samples < budget_) {
       const std::size_t rows_wanted = (budget_ - samples + rows_ - 1) / rows_;
@@ -103,45 +103,49 @@ class ChunkSource {
 
 }  // namespace
 
+void run_parallel_chunks(const Tessellator& tessellator, const ParallelOptions& options,
+                         std::size_t first, std::size_t last,
+                         const std::function<std::unique_ptr<ChunkSink>()>& make_sink,
+                         const std::function<void(ChunkSink&)>& finish) {
+  ChunkSource source(tessellator, options.samples_per_chunk, first, last);
+  if (options.threads <= 1) {
+    TessellationWorker worker(tessellator);
+    Chunk chunk;
+    chunk.sink = make_sink();
+    while (source.next(chunk)) {
+      chunk.sink->clear();
+      for (const Band& b : chunk.bands) worker.run_rows(*chunk.sink, b.face, b.row_begin, b.row_end);
+      finish(*chunk.sink);
+    }
+    return;
+  }
+  tbb::enumerable_thread_specific<std::unique_ptr<TessellationWorker>> workers;
+  ordered_pipeline<Chunk>(
+      options.threads,
+      [&](Chunk& chunk) {
+        if (!chunk.sink) chunk.sink = make_sink();
+        return source.next(chunk);
+      },
+      [&](Chunk& chunk) {
+        auto& worker = workers.local();
+        if (!worker) worker = std::make_unique<TessellationWorker>(tessellator);
+        chunk.sink->clear();
+        for (const Band& b : chunk.bands) worker->run_rows(*chunk.sink, b.face, b.row_begin, b.row_end);
+      },
+      [&](Chunk& chunk) { finish(*chunk.sink); });
+}
+
 void run_parallel(const Tessellator& tessellator, SampleSink& sink, const ParallelOptions& options,
                   std::size_t first, std::size_t last) {
   if (options.threads <= 1) {
     TessellationWorker(tessellator).run(sink, first, last);
     return;
   }
-  ChunkSource source(tessellator, options.samples_per_chunk, first, last);
-  tbb::enumerable_thread_specific<std::unique_ptr<TessellationWorker>> workers;
-  tbb::task_arena arena(options.threads);
-  // Two chunks in flight per thread keep the workers busy while the writer drains. Tokens
-  // finish in order (the last stage is serial in order), so when the source starts chunk k,
-  // chunk k - tokens is done and its buffers can be reused.
-  const std::size_t tokens = 2 * static_cast<std::size_t>(options.threads);
-  std::vector<Chunk> chunks(tokens);
-  std::size_t next_chunk = 0;
-  arena.execute([&] {
-    tbb::parallel_pipeline(
-        tokens,
-        tbb::make_filter<void, Chunk*>(tbb::filter_mode::serial_in_order,
-                                       [&](tbb::flow_control& fc) -> Chunk* {
-                                         Chunk* chunk = &chunks[next_chunk++ % tokens];
-                                         if (!source.next(*chunk)) {
-                                           fc.stop();
-                                           return nullptr;
-                                         }
-                                         return chunk;
-                                       }) &
-            tbb::make_filter<Chunk*, Chunk*>(tbb::filter_mode::parallel,
-                                             [&](Chunk* chunk) {
-                                               auto& worker = workers.local();
-                                               if (!worker) worker = std::make_unique<TessellationWorker>(tessellator);
-                                               chunk->recording.reset(source.most_samples());
-                                               for (const Band& b : chunk->bands)
-                                                 worker->run_rows(chunk->recording, b.face, b.row_begin, b.row_end);
-                                               return chunk;
-                                             }) &
-            tbb::make_filter<Chunk*, void>(tbb::filter_mode::serial_in_order,
-                                           [&](Chunk* chunk) { chunk->recording.replay(sink); }));
-  });
+  // A chunk overshoots its budget by less than one row.
+  const std::size_t samples = options.samples_per_chunk + tessellator.lattice_size() + 1;
+  run_parallel_chunks(
+      tessellator, options, first, last, [samples] { return std::make_unique<RecordingSink>(samples); },
+      [&sink](ChunkSink& chunk) { static_cast<RecordingSink&>(chunk).replay(sink); });
 }
 
 }  // namespace fdtess

@@ -5,6 +5,8 @@
 // serial Tessellator::run, in the same order and with bit-identical samples, so the output is
 // byte-identical for every thread count; memory is bounded by the chunks in flight.
 #include <cstddef>
+#include <functional>
+#include <memory>
 
 #include "tess/tessellator.h"
 
@@ -21,5 +23,21 @@ void run_parallel(const Tessellator& tessellator, SampleSink& sink, const Parall
 inline void run_parallel(const Tessellator& tessellator, SampleSink& sink, const ParallelOptions& options) {
   run_parallel(tessellator, sink, options, 0, tessellator.faces());
 }
+
+// A sink that one chunk of rows is tessellated into on a worker thread. Chunk sinks are
+// reused: clear() comes before each new chunk.
+class ChunkSink : public SampleSink {
+ public:
+  virtual void clear() = 0;
+};
+
+// The general form, for callers that turn samples into output on the worker threads too:
+// each of a fixed number of chunk slots gets a sink from make_sink() (called on the calling
+// thread); a chunk's rows are tessellated into its slot's sink on a worker, then finish(sink)
+// runs in chunk order, never two at once. With one thread everything runs on this thread.
+void run_parallel_chunks(const Tessellator& tessellator, const ParallelOptions& options,
+                         std::size_t first, std::size_t last,
+                         const std::function<std::unique_ptr<ChunkSink>()>& make_sink,
+                         const std::function<void(ChunkSink&)>& finish);
 
 }  // namespace fdtess

@@ -29,6 +29,7 @@ class Tessellator {
   // Quads per side of each face of quad_mesh().
   int lattice_size() const { return 1 << face_depth_; }
   std::size_t faces() const { return quads_.mesh.num_faces(); }
+  int threads() const { return options_.threads; }
 
   // Tessellates faces [first, last) of the quad mesh into `sink`, in face order, on
   // options.threads threads.
