@@ -315,6 +315,25 @@ TEST(HostileInput, AnOutputOverTheLimitIsRefusedBeforeAnyWorkWithItsPredictedSiz
   EXPECT_TRUE(fs::is_empty(dir.path())) << "no temporary file either";
 }
 
+TEST(HostileInput, DracoOutputIsMeasuredByItsOwnBoundNotTheUncompressedSize) {
+  TempDir dir;
+  const ControlMesh control = testing::load_mesh("data/cube.obj");
+  TessellationOptions options;
+  options.depth = 7;
+  const Tessellator tessellator(control, options);
+  WriteOptions write;
+  write.path = (dir / "cube.glb").string();
+  write.max_output_bytes = 4'000'000;
+  const std::uint64_t uncompressed = predicted_output_bytes(tessellator, write);
+  EXPECT_GT(uncompressed, write.max_output_bytes);
+  EXPECT_NE(error_of([&] { write_tessellation(tessellator, write); }).find("over the limit"),
+            std::string::npos);
+  write.draco = DracoOptions{};
+  EXPECT_LT(predicted_output_bytes(tessellator, write), write.max_output_bytes);
+  const WriteResult written = write_tessellation(tessellator, write);
+  EXPECT_LE(written.bytes, predicted_output_bytes(tessellator, write)) << "the bound holds";
+}
+
 TEST(HostileInput, TheDefaultLimitRefusesOutputsOver16GiB) {
   const ControlMesh control = testing::load_mesh("data/spot.obj");
   TessellationOptions options;

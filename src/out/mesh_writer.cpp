@@ -78,10 +78,22 @@ const char* output_format_name(OutputFormat format) {
   return "?";
 }
 
+// Draco at its largest: the quantized attributes stored raw and every triangle as three
+// 32-bit indices (its entropy coding only shrinks them; measured outputs are 5x to 100x
+// smaller), plus the JSON and chunk framing.
+std::uint64_t draco_bytes_bound(std::uint64_t vertices, std::uint64_t triangles,
+                                const DracoOptions& draco) {
+  constexpr std::uint64_t kFraming = 64 << 10;
+  const std::uint64_t bits = 3 * static_cast<std::uint64_t>(draco.position_bits) +
+                             2 * static_cast<std::uint64_t>(draco.normal_bits);
+  return kFraming + vertices * ((bits + 7) / 8) + triangles * 12;
+}
+
 std::uint64_t predicted_output_bytes(const Tessellator& tessellator, const WriteOptions& options) {
-  if (options.format == OutputFormat::kGlb || options.format == OutputFormat::kGltf)
-    return predicted_glb_bytes(tessellator);
+  const bool gltf = options.format == OutputFormat::kGlb || options.format == OutputFormat::kGltf;
+  if (gltf && !options.draco) return predicted_glb_bytes(tessellator);
   const LatticeNumbering numbering(tessellator.quad_mesh(), tessellator.lattice_size());
+  if (gltf) return draco_bytes_bound(numbering.vertex_count(), numbering.triangle_count(), *options.draco);
   const std::uint64_t quads = numbering.triangle_count() / 2;
   return options.format == OutputFormat::kObj
              ? obj_bytes_bound(numbering.vertex_count(), quads, options.triangles)

@@ -74,7 +74,7 @@ std::uint64_t predicted_glb_bytes(const Tessellator& tessellator);
 
 // The size of the output these options would write, from the topology alone: exact for GLB
 // and PLY, the .bin files plus a JSON of similar size for .gltf, an upper bound for OBJ (every
-// number at its longest).
+// number at its longest) and for Draco (quantized attributes and indices uncompressed).
 std::uint64_t predicted_output_bytes(const Tessellator& tessellator, const WriteOptions& options);
 
 // Writes the tessellation. Throws UsageError before any work when the prediction exceeds
