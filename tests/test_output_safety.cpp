@@ -131,5 +131,24 @@ TEST(OutputSafety, TheSameInputGivesTheSameBytesOnEveryRunAndThreadCount) {
   }
 }
 
+// A new file among the device nodes is always a typo; /dev/shm is an ordinary scratch folder.
+TEST(OutputSafety, NoNewFileIsCreatedInDevButDevShmIsAFolderLikeAnyOther) {
+  const fs::path typo = "/dev/fdtess-output-typo.ply";
+  const pid_t refused = start({source("data/torus_4x4.obj"), "-o", typo.string(), "-d", "1"},
+                              fs::temp_directory_path() / "fdtess-dev-err.txt");
+  EXPECT_NE(finish(refused), 0);
+  EXPECT_FALSE(fs::exists(typo));
+
+  std::error_code ec;
+  ASSERT_TRUE(fs::is_directory("/dev/shm", ec) && ::access("/dev/shm", W_OK) == 0)
+      << "Linux systems have a writable /dev/shm";
+  const fs::path scratch = fs::path("/dev/shm") / ("fdtess-test-" + std::to_string(::getpid()) + ".ply");
+  const pid_t allowed = start({source("data/torus_4x4.obj"), "-o", scratch.string(), "-d", "1"},
+                              fs::temp_directory_path() / "fdtess-dev-err.txt");
+  EXPECT_EQ(finish(allowed), 0);
+  EXPECT_GT(fs::file_size(scratch, ec), 0u);
+  fs::remove(scratch, ec);
+}
+
 }  // namespace
 }  // namespace fdtess

@@ -12,11 +12,14 @@
 namespace fdtess {
 namespace {
 
-// True when `dir` is /dev or lies under it, where no file is ever created or renamed.
+// True when `dir` is /dev or lies under it, where no file is ever created or renamed: a typo
+// there (-o /dev/sdb1x) must not leave a file among the device nodes. /dev/shm is the exception:
+// it is an ordinary memory-backed folder that users pick for scratch output.
 bool in_dev(const std::filesystem::path& dir) {
   std::error_code ec;
   const std::filesystem::path canonical = std::filesystem::weakly_canonical(dir, ec);
   const std::string s = (ec ? dir : canonical).generic_string();
+  if (s == "/dev/shm" || s.rfind("/dev/shm/", 0) == 0) return false;
   return s == "/dev" || s.rfind("/dev/", 0) == 0;
 }
 
