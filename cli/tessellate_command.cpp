@@ -132,6 +132,7 @@ int run_tessellate(const TessellateOptions& options) {
   write.format = format;
   write.triangles = options.triangles;
   write.max_output_bytes = options.max_output_bytes;
+  apply_draco_options(options.draco, write);
   write.cancelled = [] { return interrupted(); };
   if (bar.enabled())
     write.progress = [&bar](std::uint64_t done, std::uint64_t total) { bar.update(done, total); };
@@ -153,6 +154,7 @@ int run_tessellate(const TessellateOptions& options) {
                    " (" + output_format_name(format) + "): " + std::to_string(written.vertices) +
                    " vertices, " + std::to_string(written.triangles) + " triangles, " +
                    std::to_string(written.bytes) + " bytes" +
+                   (write.draco ? ", Draco-compressed" : "") +
                    (written.bounds_pass ? ", bounds found by a first pass" : "") + " (" +
                    seconds_text(write_start) + ")");
   if (options.stats) {

@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "draco_options.h"
 #include "io/polygon_soup.h"
 #include "out/mesh_writer.h"
 #include "progress_bar.h"
@@ -30,6 +31,7 @@ struct TessellateOptions {
   std::uint64_t max_output_bytes = kDefaultMaxOutputBytes;  // refuse a larger predicted output
   bool verbose = false;                  // a line on stderr per stage
   ProgressMode progress = ProgressMode::kAuto;  // a bar over the faces written
+  DracoFlags draco;                      // --draco and its settings (glb and gltf only)
 };
 
 // Runs `tessellate`. Returns the exit code; throws InputError, UsageError or OutputError. A reader

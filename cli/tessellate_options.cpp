@@ -36,6 +36,7 @@ CLI::App& add_tessellate_options(CLI::App& app, TessellateFlags& flags) {
       ->transform(CLI::AsSizeValue(true));
   group.add_flag("--stats", o.stats, "Print one JSON object of counts, time and memory per input");
   group.add_flag("-q,--quiet", o.quiet, "Print no warnings");
+  add_draco_options(group, o.draco);
   return group;
 }
 

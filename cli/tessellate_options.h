@@ -19,7 +19,7 @@ struct TessellateFlags {
 };
 
 // Adds -d, --format, --triangles, --boundary, --input-format, --allow-external-paths,
-// --max-output-bytes, --stats and -q to `app`, bound to `flags`, in an option group. Returns
+// --max-output-bytes, --stats, -q and the Draco options (draco_options.h) to `app`, bound to `flags`, in an option group. Returns
 // the group: options added to it later are shared by both subcommands and passed on by batch.
 CLI::App& add_tessellate_options(CLI::App& app, TessellateFlags& flags);
 
