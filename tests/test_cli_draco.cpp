@@ -42,7 +42,7 @@ TEST_F(DracoCli, TessellateWritesAFileAnotherDecoderReadsWithTheCountsStatsRepor
   const nlohmann::json stats = nlohmann::json::parse(lines_of(r.err).back());
   const nlohmann::json decoded = read_with_gltf_transform("grid.glb");
   EXPECT_GE(decoded["primitives"].get<int>(), 3);
-  EXPECT_GE(decoded["vertices"].get<std::uint64_t>(), stats["output_vertices"].get<std::uint64_t>());
+  EXPECT_EQ(decoded["vertices"], stats["output_vertices"]);  // border samples counted per chunk
   EXPECT_EQ(decoded["triangles"], stats["output_triangles"]);
   EXPECT_EQ(stats["output_bytes"], std::filesystem::file_size(file("grid.glb")));
   EXPECT_TRUE(validator_reports_no_error("grid.glb"));

@@ -83,6 +83,8 @@ TEST(MemoryPrediction, NoTestInputExceedsTwiceItsPredictedPeak) {
   const std::vector<fs::path> inputs = every_input();
   ASSERT_GT(inputs.size(), 50u);
   int tessellated = 0;
+  double lowest = 1e30, highest = 0;  // peak / prediction, for docs/RELIABILITY.md
+  std::string highest_run;
   for (const fs::path& input : inputs) {
     for (const auto& [depth, threads] : {std::pair{3, 1}, std::pair{5, 2}}) {
       SCOPED_TRACE(input.string() + " -d " + std::to_string(depth) + " -j " + std::to_string(threads));
@@ -90,10 +92,16 @@ TEST(MemoryPrediction, NoTestInputExceedsTwiceItsPredictedPeak) {
       ASSERT_TRUE(WIFEXITED(run.status)) << "killed by signal " << WTERMSIG(run.status);
       ASSERT_NE(WEXITSTATUS(run.status), 98) << "could not run " << FDTESS_BINARY;
       if (WEXITSTATUS(run.status) == 0) ++tessellated;
-      EXPECT_LE(run.peak_bytes, 2 * prediction(input, threads));
+      const std::uint64_t predicted = prediction(input, threads);
+      EXPECT_LE(run.peak_bytes, 2 * predicted);
+      const double ratio = double(run.peak_bytes) / double(predicted);
+      lowest = std::min(lowest, ratio);
+      if (ratio > highest) highest = ratio, highest_run = input.filename().string() + " -d " + std::to_string(depth);
     }
   }
   EXPECT_GT(tessellated, 40) << "most inputs are good meshes";
+  std::printf("peak RSS / prediction over %zu runs: %.2f to %.2f (highest: %s)\n", 2 * inputs.size(),
+              lowest, highest, highest_run.c_str());
 }
 
 }  // namespace

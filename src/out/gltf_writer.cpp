@@ -338,7 +338,7 @@ WriteResult write_glb(const Tessellator& tessellator, const WriteOptions& option
   const LatticeNumbering numbering(tessellator.quad_mesh(), tessellator.lattice_size());
   GlbLayout l = glb_layout(numbering);
   if (l.total > kMaxGlbBytes)
-    throw UsageError("the GLB would be " + std::to_string(l.total) +
+    throw UsageError(OutputFile::name_of(options.path) + ": the GLB would be " + std::to_string(l.total) +
                      " bytes, past the format's 4 GiB limit: write .gltf (any size) or use a "
                      "lower depth");
   OutputFile out(options.path);

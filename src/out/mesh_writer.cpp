@@ -8,6 +8,7 @@
 #include "out/gltf_writer.h"
 #include "out/lattice_numbering.h"
 #include "out/obj_writer.h"
+#include "out/output_file.h"
 #include "out/ply_writer.h"
 #include "util/error.h"
 
@@ -103,7 +104,7 @@ std::uint64_t predicted_output_bytes(const Tessellator& tessellator, const Write
 WriteResult write_tessellation(const Tessellator& tessellator, const WriteOptions& options) {
   const std::uint64_t predicted = predicted_output_bytes(tessellator, options);
   if (predicted > options.max_output_bytes)
-    throw UsageError("the output would be " + std::to_string(predicted) + " bytes (" +
+    throw UsageError(OutputFile::name_of(options.path) + ": the output would be " + std::to_string(predicted) + " bytes (" +
                      gib(predicted) + ", predicted from the topology), over the limit of " +
                      std::to_string(options.max_output_bytes) +
                      " bytes: use a lower depth, or raise --max-output-bytes");

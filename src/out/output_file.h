@@ -44,6 +44,8 @@ class OutputFile {
 
   // The name for messages: the path, or "<stdout>".
   const std::string& name() const { return name_; }
+  // The same name for a path not (yet) opened.
+  static std::string name_of(const std::string& path) { return path == "-" ? "<stdout>" : path; }
   // True when the output is a temporary regular file, where patch() works.
   bool seekable() const { return !temp_path_.empty(); }
   // Bytes written so far, buffered or not.
