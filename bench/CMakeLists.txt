@@ -13,3 +13,10 @@ target_link_libraries(osd_uniform PRIVATE ${OSD_CPU_LIBRARY})
 # Draco output against the uncompressed GLB and gltf-transform (bench/draco_vs_depth.sh).
 add_executable(draco_bench draco_bench.cpp)
 target_link_libraries(draco_bench PRIVATE fdtess_core)
+
+# The tessellator alone against OpenSubdiv Bfr and Far, side by side in one run (Google
+# Benchmark); bench/instructions.sh counts its instructions per sample under callgrind.
+find_package(benchmark REQUIRED)
+add_executable(tessellate tessellate.cpp)
+target_include_directories(tessellate SYSTEM PRIVATE ${OSD_INCLUDE_DIR})
+target_link_libraries(tessellate PRIVATE fdtess_core ${OSD_CPU_LIBRARY} benchmark::benchmark)
