@@ -3,6 +3,7 @@
 // more output than anyone wants. Each must end in a clear error or a correct result, never a
 // crash, a hang, a runaway allocation or a file outside the input's folder being read.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cmath>
 #include <cstring>
@@ -283,6 +284,28 @@ TEST_F(ExternalPaths, ImageUrisAreCheckedToo) {
   write_file(gltf, text);
   const std::string error = error_of([&] { read_input(gltf.string(), ReadOptions{}); });
   EXPECT_NE(error.find("image 0: URI '../secret.png' is outside"), std::string::npos) << error;
+}
+
+// Found by fuzz_gltf_reader: a URI naming a folder made tinygltf allocate the folder's "size",
+// 2^63 bytes. A FIFO would block the read forever. Neither is a buffer.
+TEST_F(ExternalPaths, ABufferThatIsAFolderOrAFifoIsNotRead) {
+  fs::create_directory(dir_ / "in" / "folder.bin");
+  ASSERT_EQ(::mkfifo((dir_ / "in" / "pipe.bin").c_str(), 0600), 0);
+  for (const char* uri : {"folder.bin", "pipe.bin"}) {
+    const std::string error = read(uri, false);
+    EXPECT_EQ(error.rfind((dir_ / "in" / "model.gltf").string() + ": cannot read glTF: File not found", 0), 0u)
+        << error;
+  }
+}
+
+// tinygltf looks for a URI in the working directory when it is not beside the input; a glTF
+// from elsewhere must not read the user's files that way.
+TEST_F(ExternalPaths, ABufferMissingBesideTheInputIsNotLookedForInTheWorkingDirectory) {
+  const fs::path previous = fs::current_path();
+  fs::current_path(dir_.path());  // where outside.bin is
+  const std::string error = read("outside.bin", false);
+  fs::current_path(previous);
+  EXPECT_NE(error.find("File not found : outside.bin"), std::string::npos) << error;
 }
 
 TEST(HostileInput, ADataUriThatIsNotBase64IsAnInputError) {

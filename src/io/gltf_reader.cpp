@@ -30,6 +30,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "io/gltf_file_access.h"
 #include "io/gltf_uri_check.h"
 #include "util/error.h"
 
@@ -164,6 +165,8 @@ tinygltf::Model run_tinygltf(std::span<const std::uint8_t> bytes, bool binary,
   if (bytes.size() > kMaxInputBytes) throw InputError(file, "", "larger than 4 GiB");
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&skip_image, nullptr);
+  GltfFileAccess access{source.base_dir, kMaxInputBytes};
+  loader.SetFsCallbacks(confined_file_callbacks(access));
   tinygltf::Model model;
   std::string err, warn;
   bool ok = false;
