@@ -1,5 +1,5 @@
 // bench/tessellate: the tessellator alone against OpenSubdiv, in one binary and one run, so the
-// ratios compare methods measured side by side on the same machine state (issue 9).
+// ratios compare methods measured side by side on the same machine state.
 //
 //     tessellate [Google Benchmark flags]                 samples/s of every method
 //     tessellate --instructions METHOD MESH DEPTH         one pass, for callgrind
