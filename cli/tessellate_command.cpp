@@ -45,10 +45,9 @@ std::string display_name(const std::string& path) { return path == "-" ? "<stdin
 
 void print_warnings(const PolygonSoup& soup, const std::string& input) {
   for (const std::string& w : soup.warnings) std::cerr << "fdtess: warning: " << w << "\n";
-  if (!soup.creases.empty() || !soup.corners.empty())
-    std::cerr << "fdtess: warning: " << display_name(input) << ": " << soup.creases.size()
-              << " crease and " << soup.corners.size()
-              << " corner tags are not yet honoured; tessellating as smooth\n";
+  if (!soup.holes.empty())
+    std::cerr << "fdtess: warning: " << display_name(input) << ": " << soup.holes.size()
+              << " hole tags are not yet honoured; those faces are tessellated\n";
 }
 
 std::uint64_t peak_rss_bytes() {
@@ -121,6 +120,7 @@ int run_tessellate(const TessellateOptions& options) {
   TessellationOptions tess;
   tess.depth = options.depth;
   tess.boundary = boundary;
+  tess.crease_method = options.crease_method;
   tess.normals = true;
   tess.threads = options.threads;
   const Tessellator tessellator(control, tess);

@@ -6,6 +6,7 @@
 
 #include "draco_options.h"
 #include "io/polygon_soup.h"
+#include "subd/crease.h"
 #include "out/mesh_writer.h"
 #include "progress_bar.h"
 
@@ -23,6 +24,7 @@ struct TessellateOptions {
   std::string input_format;  // "", "obj", "gltf" or "glb"
   int depth = kDefaultTessellateDepth;
   std::optional<BoundaryMode> boundary;  // unset: the file's tag, else edge-and-corner
+  std::optional<CreaseMethod> crease_method;  // unset: the file's creasemethod tag, else uniform
   bool triangles = false;                // OBJ and PLY: triangles instead of quads
   bool stats = false;                    // one JSON line on standard error at the end
   bool quiet = false;                    // no warnings

@@ -24,6 +24,11 @@ CLI::App& add_tessellate_options(CLI::App& app, TessellateFlags& flags) {
                   "edge-and-corner)")
       ->check(CLI::IsMember({"edge-only", "edge-and-corner"}));
   group
+      .add_option("--crease-method", flags.crease_method,
+                  "How semi-sharp creases decay (default: the file's creasemethod tag, else "
+                  "uniform)")
+      ->check(CLI::IsMember({"uniform", "chaikin"}));
+  group
       .add_option("--input-format", o.input_format,
                   "Read the input as this format instead of guessing from its name and content")
       ->check(CLI::IsMember({"obj", "gltf", "glb"}));
@@ -45,6 +50,8 @@ TessellateOptions resolve(const TessellateFlags& flags) {
   if (!flags.boundary.empty())
     options.boundary =
         flags.boundary == "edge-only" ? BoundaryMode::kEdgeOnly : BoundaryMode::kEdgeAndCorner;
+  if (!flags.crease_method.empty())
+    options.crease_method = flags.crease_method == "chaikin" ? CreaseMethod::kChaikin : CreaseMethod::kUniform;
   return options;
 }
 

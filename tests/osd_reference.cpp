@@ -215,6 +215,7 @@ bool gather_boundary_ring(const Far::TopologyLevel& level, Index v, const Point*
 // Limit positions and oriented unit normals of the vertices of the refiner's last level.
 struct LastLevelLimit {
   std::vector<Point> position, normal;
+  std::vector<std::uint8_t> sharp;  // LimitSample::sharp
 };
 
 LastLevelLimit limit_of_last_level(const Far::TopologyRefiner& refiner, const PolygonSoup& soup) {
@@ -237,7 +238,13 @@ LastLevelLimit limit_of_last_level(const Far::TopologyRefiner& refiner, const Po
 
   const Far::TopologyLevel& last = refiner.GetLevel(refiner.GetMaxLevel());
   BoundaryRing ring;
+  limit.sharp.assign(src.size(), 0);
   for (std::size_t v = 0; v < src.size(); ++v) {
+    const auto vi = static_cast<Index>(v);
+    const Sdc::Crease::Rule rule = last.GetVertexRule(vi);
+    const bool boundary = last.IsVertexBoundary(vi);
+    limit.sharp[v] = (rule == Sdc::Crease::RULE_CREASE && !boundary) ||
+                     (rule == Sdc::Crease::RULE_CORNER && !(boundary && last.GetVertexFaces(vi).size() == 1));
     Vec3d& normal = limit.normal[v].p;
     if (gather_boundary_ring(last, static_cast<Index>(v), src.data(), ring))
       normal = boundary_normal(ring, limit.position[v].p);
@@ -385,7 +392,7 @@ OsdReference::OsdReference(const PolygonSoup& soup, const Options& options) {
   samples_.resize(vertex_.size());
   for (std::size_t s = 0; s < vertex_.size(); ++s) {
     check(vertex_[s] >= 0, "lattice point left unfilled");
-    samples_[s] = {limit.position[vertex_[s]].p, limit.normal[vertex_[s]].p};
+    samples_[s] = {limit.position[vertex_[s]].p, limit.normal[vertex_[s]].p, limit.sharp[vertex_[s]] != 0};
   }
 }
 

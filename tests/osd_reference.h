@@ -39,6 +39,10 @@ struct LimitSample {
   // cross(dS/du, dS/dv) for the (sub-)face's u and v. It is (0,0,0) where the two limit
   // tangents are parallel (an interior vertex of valence 2 can do that).
   Vec3d normal;
+  // True where the level-r vertex is an interior Crease or a Corner (other than a boundary
+  // corner of one face): the surface has a normal per side or per face there, and `normal` is
+  // Sdc's, that of one of them.
+  bool sharp = false;
   // No du/dv: Limit()'s tangents are not the lattice's parametric derivatives (see
   // osd_reference.cpp).
 };

@@ -253,17 +253,39 @@ TEST_F(TessellateCli, StatsIsOneJsonObjectOnTheLastLineOfStderr) {
   EXPECT_GT(j["peak_rss_bytes"].get<std::uint64_t>(), 0u);
 }
 
-TEST_F(TessellateCli, WarnsOnceAboutCreaseAndCornerTags) {
+// Creases and corners are honoured, silently; holes are not yet, and say so once.
+TEST_F(TessellateCli, WarnsOnceAboutHoleTagsOnly) {
   std::string obj = slurp(std::string(FDTESS_SOURCE_DIR) + "/data/cube.obj");
   obj += "t crease 4/1/0 0 1 1 2 2.0\nt corner 1/1/0 6 3.0\n";
+  { std::ofstream(file("creased.obj")) << obj; }
+  Run creased = tessellate(path("creased.obj") + " -o " + path("out.glb"));
+  EXPECT_EQ(creased.exit_code, 0) << creased.err;
+  EXPECT_EQ(creased.err, "");
+  obj += "t hole 1/0/0 2\n";
   { std::ofstream(file("tagged.obj")) << obj; }
   Run r = tessellate(path("tagged.obj") + " -o " + path("out.glb"));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "fdtess: warning: " + file("tagged.obj").string() +
-                       ": 2 crease and 1 corner tags are not yet honoured; tessellating as smooth\n");
+                       ": 1 hole tags are not yet honoured; those faces are tessellated\n");
   Run quiet = tessellate(path("tagged.obj") + " -o " + path("out.glb") + " -q");
   EXPECT_EQ(quiet.exit_code, 0);
   EXPECT_EQ(quiet.err, "");
+}
+
+// catmark_chaikin0 and catmark_chaikin1 differ only in their creasemethod tag (normal, chaikin):
+// --crease-method overrides the tag, so each run with the other's method gives the other's bytes.
+TEST_F(TessellateCli, CreaseMethodOptionOverridesTheTag) {
+  const std::string dir = std::string(FDTESS_SOURCE_DIR) + "/tests/data/osd/";
+  auto run = [&](const std::string& input, const std::string& options, const std::string& out) {
+    Run r = tessellate(dir + input + " -o " + path(out) + " -d 3 " + options);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return slurp(file(out).string());
+  };
+  const std::string uniform = run("catmark_chaikin0.obj", "", "uniform.glb");
+  const std::string chaikin = run("catmark_chaikin1.obj", "", "chaikin.glb");
+  EXPECT_NE(uniform, chaikin);
+  EXPECT_EQ(run("catmark_chaikin0.obj", "--crease-method chaikin", "a.glb"), chaikin);
+  EXPECT_EQ(run("catmark_chaikin1.obj", "--crease-method uniform", "b.glb"), uniform);
 }
 
 // `t interpolateboundary` in the file chooses the rule unless --boundary is given.

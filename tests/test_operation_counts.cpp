@@ -47,7 +47,7 @@ TEST(OperationCounts, ReproduceTable1ForTheRegularTorus) {
   ASSERT_EQ(quads.mesh.num_faces(), 16u);
   LocalMesh neighbourhood;
   NeighbourhoodGatherer gatherer(quads);
-  FacePlanner planner(BoundaryMode::kEdgeAndCorner, /*max_valence=*/4);
+  FacePlanner planner(BoundaryMode::kEdgeAndCorner, CreaseMethod::kUniform, /*max_valence=*/4);
   FacePlan plan;
   FaceEmitter<CountingScalar> emitter(/*derivatives=*/false);
 

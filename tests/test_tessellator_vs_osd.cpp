@@ -76,6 +76,7 @@ Errors compare(const ControlMesh& control, int depth, BoundaryMode mode) {
   TessellationOptions options;
   options.depth = depth;
   options.boundary = mode;
+  options.creases = false;  // the smooth surface: the reference gets no crease tags either
   const Tessellator tess(control, options);
   CollectingSink sink;
   tess.run(sink);

@@ -5,6 +5,13 @@
 // vertices and Biermann et al. 2000 for boundary (crease) vertices. Exact: the masks are the
 // dominant left eigenvectors of the local subdivision matrix, so they give the limit surface's
 // point and tangent plane from the ring at any level.
+//
+// With creases: where an edge at the vertex or the vertex itself still has semi-sharpness, the
+// ring is first subdivided with the crease rules (catmark_rules.h) until it has decayed, so the
+// masks see the rules that hold from then on and the result is the true limit (OpenSubdiv's
+// Limit() would treat the leftover sharpness as infinite). A Crease vertex has a limit normal
+// per side: the side of the face being tessellated is taken, as a boundary of that sector. At a
+// Corner the normal is the tangent plane of the face's own corner.
 #include "subd/local_mesh.h"
 
 namespace fdtess {
@@ -14,7 +21,8 @@ struct LimitSample {
   Vec3r normal;  // unit, oriented by the counter-clockwise face winding; zero if degenerate
 };
 
-// The limit of `ring.vertex`. Needs an all-quad ring (diagonals are quad corners).
-LimitSample limit_of(const LocalMesh& mesh, const VertexRing& ring, BoundaryMode mode);
+// The limit of `ring.vertex` seen from `quad`, one of the ring's faces. Needs an all-quad ring
+// (diagonals are quad corners); sharpness decays by `method` while the ring is subdivided.
+LimitSample limit_of(const LocalMesh& mesh, const VertexRing& ring, int quad, CreaseMethod method);
 
 }  // namespace fdtess

@@ -10,6 +10,8 @@ void LocalMesh::clear() {
   quads.clear();
   boundary.clear();
   across.clear();
+  sharpness.clear();
+  point_crease.clear();
 }
 
 void LocalMesh::reserve(std::size_t quad_count, std::size_t point_count) {
@@ -17,6 +19,8 @@ void LocalMesh::reserve(std::size_t quad_count, std::size_t point_count) {
   quads.reserve(quad_count);
   boundary.reserve(quad_count);
   across.reserve(quad_count);
+  sharpness.reserve(quad_count);
+  point_crease.reserve(point_count);
   link_scratch_.reserve(4 * quad_count);
 }
 
@@ -25,16 +29,23 @@ void VertexRing::reserve(std::size_t count) {
   diagonals.reserve(count);
   faces.reserve(count);
   corner.reserve(count);
+  sharpness.reserve(count + 1);
 }
 
-int LocalMesh::add_point(const Vec3r& p) {
+int LocalMesh::add_point(const Vec3r& p, const PointCrease& crease) {
   points.push_back(p);
+  point_crease.push_back(crease);
   return static_cast<int>(points.size()) - 1;
 }
 
-void LocalMesh::add_quad(const std::array<int, 4>& corners, const std::array<bool, 4>& on_boundary) {
+void LocalMesh::add_quad(const std::array<int, 4>& corners, const std::array<bool, 4>& on_boundary,
+                         const std::array<float, 4>& edge_sharpness) {
   quads.push_back(corners);
   boundary.push_back(on_boundary);
+  std::array<float, 4> s = edge_sharpness;
+  for (int k = 0; k < 4; ++k)
+    if (on_boundary[k]) s[k] = kInfiniteSharpness;
+  sharpness.push_back(s);
 }
 
 void LocalMesh::link() {
@@ -103,6 +114,8 @@ bool collect_ring(const LocalMesh& m, int quad, int corner, VertexRing& ring) {
   ring.diagonals.clear();
   ring.faces.clear();
   ring.corner.clear();
+  ring.sharpness.clear();
+  ring.crease = m.point_crease[ring.vertex];
 
   // Find the first face counter-clockwise: the start face itself for an interior vertex, the
   // face behind the leading boundary edge otherwise.
@@ -130,17 +143,31 @@ bool collect_ring(const LocalMesh& m, int quad, int corner, VertexRing& ring) {
     ring.diagonals.push_back(f[(k + 2) & 3]);
     ring.faces.push_back(q);
     ring.corner.push_back(k);
+    ring.sharpness.push_back(m.sharpness[q][k]);
     const int last_neighbour = f[(k + 3) & 3];
+    const float last_sharpness = m.sharpness[q][(k + 3) & 3];
     if (!step_counter_clockwise(m, q, k, cut)) {
       if (cut || !ring.boundary) return false;
       ring.edges.push_back(last_neighbour);  // the trailing boundary edge
+      ring.sharpness.push_back(last_sharpness);
       return true;
     }
     if (q == first_q && k == first_k) return !ring.boundary;
   }
 }
 
+bool has_creases(const VertexRing& ring, BoundaryMode mode) {
+  const int n = static_cast<int>(ring.sharpness.size());
+  for (int i = 0; i < n; ++i) {
+    const bool on_boundary = ring.boundary && (i == 0 || i == n - 1);
+    if (!on_boundary && is_sharp(ring.sharpness[i])) return true;
+  }
+  if (!is_sharp(ring.crease.vertex)) return false;
+  return !(is_sharp_corner(ring, mode) && is_infinite(ring.crease.vertex));
+}
+
 bool is_regular_corner(const VertexRing& ring, BoundaryMode mode) {
+  if (has_creases(ring, mode)) return false;
   if (!ring.boundary) return ring.face_count() == 4;
   return ring.face_count() == 2 || is_sharp_corner(ring, mode);
 }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "io/polygon_soup.h"
+#include "subd/crease.h"
 #include "util/vec3.h"
 
 namespace fdtess {
@@ -25,12 +26,18 @@ struct LocalMesh {
   std::vector<std::array<bool, 4>> boundary;
   // across[q][k] = 4*q' + k' when edge k' of quad q' is the same edge; -1 when there is none.
   std::vector<std::array<int, 4>> across;
+  // Creases (crease.h): sharpness[q][k] of edge k of quad q, infinite on the surface boundary;
+  // point_crease per point.
+  std::vector<std::array<float, 4>> sharpness;
+  std::vector<PointCrease> point_crease;
 
   void clear();
   // Reserves room for `quads` quads and `points` points (and the adjacency work of link()).
   void reserve(std::size_t quad_count, std::size_t point_count);
-  int add_point(const Vec3r& p);
-  void add_quad(const std::array<int, 4>& corners, const std::array<bool, 4>& on_boundary);
+  int add_point(const Vec3r& p, const PointCrease& crease = {});
+  // Boundary edges get infinite sharpness whatever `edge_sharpness` says.
+  void add_quad(const std::array<int, 4>& corners, const std::array<bool, 4>& on_boundary,
+                const std::array<float, 4>& edge_sharpness = {0, 0, 0, 0});
   // Fills `across` from the quads; call after the last add_quad.
   void link();
 
@@ -49,6 +56,8 @@ struct VertexRing {
   std::vector<int> diagonals;  // the corner of each incident quad opposite the vertex
   std::vector<int> faces;      // quad index of each incident face
   std::vector<int> corner;     // the vertex's corner index within each incident face
+  std::vector<float> sharpness;  // of the edge to each of `edges`
+  PointCrease crease;            // the vertex's
   void reserve(std::size_t faces);
   int face_count() const { return static_cast<int>(faces.size()); }
   int slot_of_face(int quad) const;  // position of `quad` in `faces`, or -1
@@ -59,8 +68,13 @@ struct VertexRing {
 bool collect_ring(const LocalMesh& mesh, int quad, int corner, VertexRing& ring);
 
 // A corner is regular when the bicubic B-spline rules hold around it: interior with 4 faces,
-// boundary with 2 faces, or a boundary corner with 1 face when corners are sharp.
+// boundary with 2 faces, or a boundary corner with 1 face when corners are sharp; and no edge
+// at it other than the boundary is sharp, nor the vertex itself (but for such a corner).
 bool is_regular_corner(const VertexRing& ring, BoundaryMode mode);
+
+// True when an edge at the ring's vertex or the vertex itself has sharpness the bicubic
+// B-spline rules do not give (anything but the boundary and a sharp boundary corner).
+bool has_creases(const VertexRing& ring, BoundaryMode mode);
 
 // A boundary vertex with a single face is an infinitely sharp corner under edge-and-corner.
 inline bool is_sharp_corner(const VertexRing& ring, BoundaryMode mode) {

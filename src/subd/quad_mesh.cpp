@@ -2,6 +2,8 @@
 
 #include <CGAL/boost/graph/helpers.h>
 
+#include "subd/catmark_rules.h"
+
 namespace fdtess {
 namespace {
 
@@ -38,6 +40,81 @@ Vec3r face_centroid(const SurfaceMesh& m, FaceIndex f) {
   return (1.0 / n) * sum;
 }
 
+struct CreaseTables {
+  std::vector<float> edge;          // per edge
+  std::vector<PointCrease> point;   // per vertex
+  std::vector<std::uint8_t> sharp;  // per vertex, QuadMesh::sharp_vertex
+};
+
+// Sdc's sharpness values are non-negative and saturate at the infinite value.
+float clamp_sharpness(float s) { return s > 0.0f ? std::min(s, kInfiniteSharpness) : 0.0f; }
+
+// Completes tables whose edge and point.vertex values are set: boundary edges infinite,
+// boundary corners sharpened under edge-and-corner, Chaikin's sums, the sharp_vertex flags.
+void finish_tables(const SurfaceMesh& m, BoundaryMode mode, CreaseTables& t) {
+  t.sharp.assign(m.num_vertices(), 0);
+  for (auto e : m.edges())
+    if (m.is_border(e)) t.edge[e.idx()] = kInfiniteSharpness;
+  for (VertexIndex v : m.vertices()) {
+    PointCrease& c = t.point[v.idx()];
+    c.semi_sum = 0;
+    c.semi_count = 0;
+    if (m.is_isolated(v)) continue;
+    int faces = 0;
+    bool border = false, sharp_edge = false;
+    for (HalfedgeIndex h : CGAL::halfedges_around_target(m.halfedge(v), m)) {
+      const float s = t.edge[m.edge(h).idx()];
+      add_edge(c, s);
+      if (m.is_border(m.edge(h))) border = true;
+      else sharp_edge = sharp_edge || is_sharp(s);
+      if (!m.is_border(h)) ++faces;
+    }
+    if (border && faces == 1 && mode == BoundaryMode::kEdgeAndCorner) c.vertex = kInfiniteSharpness;
+    t.sharp[v.idx()] = sharp_edge || (is_sharp(c.vertex) && !(border && faces == 1)) ? 1 : 0;
+  }
+}
+
+// The control mesh's tables from the soup's tags (all smooth when creases are off).
+CreaseTables control_tables(const ControlMesh& c, BoundaryMode mode, const CreaseSettings& creases) {
+  const SurfaceMesh& m = c.mesh;
+  CreaseTables t;
+  t.edge.assign(m.num_edges(), 0.0f);
+  t.point.assign(m.num_vertices(), PointCrease{});
+  if (creases.enabled) {
+    const std::size_t nv = m.num_vertices();
+    for (const CreaseTag& tag : c.soup.creases) {
+      if (tag.v0 >= nv || tag.v1 >= nv || tag.v0 == tag.v1) continue;
+      const auto [h, found] = CGAL::halfedge(VertexIndex(tag.v0), VertexIndex(tag.v1), m);
+      if (found) t.edge[m.edge(h).idx()] = clamp_sharpness(tag.sharpness);
+    }
+    for (const CornerTag& tag : c.soup.corners)
+      if (tag.vertex < nv) t.point[tag.vertex].vertex = clamp_sharpness(tag.sharpness);
+  }
+  finish_tables(m, mode, t);
+  return t;
+}
+
+void take_tables(QuadMesh& q, CreaseTables&& t) {
+  q.edge_sharpness = std::move(t.edge);
+  q.point_crease = std::move(t.point);
+  q.sharp_vertex = std::move(t.sharp);
+}
+
+// The incident edges' far ends and sharpness and the incident faces' centres of v.
+VertexStencil gather_stencil(const SurfaceMesh& m, VertexIndex v, const std::vector<Vec3r>& face_pts,
+                             const CreaseTables& t, std::vector<Vec3r>& ends, std::vector<float>& sharpness,
+                             std::vector<Vec3r>& centres) {
+  ends.clear();
+  sharpness.clear();
+  centres.clear();
+  for (HalfedgeIndex h : CGAL::halfedges_around_target(m.halfedge(v), m)) {
+    ends.push_back(at(m, m.source(h)));
+    sharpness.push_back(t.edge[m.edge(h).idx()]);
+    if (!m.is_border(h)) centres.push_back(face_pts[m.face(h)]);
+  }
+  return {at(m, v), t.point[v.idx()], ends, sharpness, centres};
+}
+
 Vec3r vertex_point(const SurfaceMesh& m, VertexIndex v, const std::vector<Vec3r>& face_pts,
                    BoundaryMode mode) {
   const Vec3r p = at(m, v);
@@ -64,8 +141,9 @@ Vec3r vertex_point(const SurfaceMesh& m, VertexIndex v, const std::vector<Vec3r>
   return ((n - 2.0) / n) * p + (1.0 / (n * n)) * (neighbours + centres);
 }
 
-QuadMesh copy_quads(const ControlMesh& control) {
+QuadMesh copy_quads(const ControlMesh& control, CreaseTables&& tables) {
   QuadMesh q;
+  take_tables(q, std::move(tables));
   q.mesh = control.mesh;
   const std::size_t nf = control.soup.faces();
   q.first_halfedge.resize(nf);
@@ -86,29 +164,75 @@ bool all_quads(const ControlMesh& control) {
   return true;
 }
 
-QuadMesh make_quad_mesh(const ControlMesh& control, BoundaryMode mode) {
-  if (all_quads(control)) return copy_quads(control);
+namespace {
+
+// The refined mesh's points, in its vertex order: vertex points (same index as their vertex),
+// edge points, face points. Points at sharpness take the crease rules; the rest keep the
+// smooth rules' own arithmetic.
+void add_refined_points(const SurfaceMesh& m, const std::vector<Vec3r>& face_pts, BoundaryMode mode,
+                        const CreaseTables& t, CreaseMethod method, SurfaceMesh& out) {
+  std::vector<Vec3r> ends, centres;
+  std::vector<float> sharpness;
+  for (VertexIndex v : m.vertices()) {
+    const bool sharp = !m.is_isolated(v) && t.sharp[v.idx()];
+    const Vec3r p = sharp ? catmark_vertex_point(gather_stencil(m, v, face_pts, t, ends, sharpness, centres), method).position
+                          : vertex_point(m, v, face_pts, mode);
+    out.add_vertex(to_point(p));
+  }
+  for (auto e : m.edges()) {
+    const HalfedgeIndex h = m.halfedge(e);
+    const Vec3r a = at(m, m.source(h)), b = at(m, m.target(h));
+    const Vec3r mid = 0.5 * (a + b);
+    const float s = t.edge[e.idx()];
+    if (m.is_border(e)) {
+      out.add_vertex(to_point(mid));
+    } else if (is_sharp(s)) {
+      const EdgeStencil stencil{a, b, t.point[m.source(h).idx()], t.point[m.target(h).idx()], s,
+                                face_pts[m.face(h)], face_pts[m.face(m.opposite(h))]};
+      float half_a = 0, half_b = 0;
+      out.add_vertex(to_point(catmark_edge_point(stencil, method, half_a, half_b).position));
+    } else {
+      out.add_vertex(to_point(0.5 * mid + 0.25 * (face_pts[m.face(h)] + face_pts[m.face(m.opposite(h))])));
+    }
+  }
+  for (FaceIndex f : m.faces()) out.add_vertex(to_point(face_pts[f]));
+}
+
+// The refined mesh's tables: each half of a parent edge takes the sharpness decayed at its
+// end vertex, edges inside a parent face are smooth, vertex children decay their sharpness.
+CreaseTables refined_tables(const SurfaceMesh& m, const QuadMesh& q, const CreaseTables& parent,
+                            BoundaryMode mode, CreaseMethod method) {
+  CreaseTables t;
+  t.edge.assign(q.mesh.num_edges(), 0.0f);
+  t.point.assign(q.mesh.num_vertices(), PointCrease{});
+  for (VertexIndex v : m.vertices()) t.point[v.idx()].vertex = decay(parent.point[v.idx()].vertex);
+  const std::size_t nv = m.num_vertices();
+  for (VertexIndex v : m.vertices()) {
+    if (m.is_isolated(v)) continue;
+    for (HalfedgeIndex h : CGAL::halfedges_around_source(v, m)) {
+      const VertexIndex mid(static_cast<std::uint32_t>(nv + m.edge(h).idx()));
+      const HalfedgeIndex child = halfedge_between(q.mesh, v, mid);
+      if (child == SurfaceMesh::null_halfedge()) continue;
+      t.edge[q.mesh.edge(child).idx()] = child_edge_sharpness(parent.edge[m.edge(h).idx()], parent.point[v.idx()], method);
+    }
+  }
+  finish_tables(q.mesh, mode, t);
+  return t;
+}
+
+}  // namespace
+
+QuadMesh make_quad_mesh(const ControlMesh& control, BoundaryMode mode, const CreaseSettings& creases) {
+  CreaseTables tables = control_tables(control, mode, creases);
+  if (all_quads(control)) return copy_quads(control, std::move(tables));
   const SurfaceMesh& m = control.mesh;
   QuadMesh q;
   q.refined = true;
   std::vector<Vec3r> face_pts(m.num_faces());
   for (FaceIndex f : m.faces()) face_pts[f] = face_centroid(m, f);
+  add_refined_points(m, face_pts, mode, tables, creases.method, q.mesh);
 
-  // Vertex order of the refined mesh: vertex points (same index as their vertex), edge points,
-  // face points.
   const std::size_t nv = m.num_vertices(), ne = m.num_edges();
-  for (VertexIndex v : m.vertices()) q.mesh.add_vertex(to_point(vertex_point(m, v, face_pts, mode)));
-  for (auto e : m.edges()) {
-    const HalfedgeIndex h = m.halfedge(e);
-    const Vec3r mid = 0.5 * (at(m, m.source(h)) + at(m, m.target(h)));
-    if (m.is_border(e)) {
-      q.mesh.add_vertex(to_point(mid));
-    } else {
-      q.mesh.add_vertex(to_point(0.5 * mid + 0.25 * (face_pts[m.face(h)] + face_pts[m.face(m.opposite(h))])));
-    }
-  }
-  for (FaceIndex f : m.faces()) q.mesh.add_vertex(to_point(face_pts[f]));
-
   for (std::size_t f = 0; f < control.soup.faces(); ++f) {
     const auto corners = corner_halfedges(control, f);
     const std::size_t n = corners.size();
@@ -123,6 +247,7 @@ QuadMesh make_quad_mesh(const ControlMesh& control, BoundaryMode mode) {
       q.sub_face.push_back(static_cast<std::uint32_t>(k));
     }
   }
+  take_tables(q, refined_tables(m, q, tables, mode, creases.method));
   return q;
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "mesh/control_mesh.h"
+#include "subd/crease.h"
 #include "util/vec3.h"
 
 namespace fdtess {
@@ -21,13 +22,27 @@ struct QuadMesh {
   std::vector<std::uint32_t> base_face;
   std::vector<std::uint32_t> sub_face;
   bool refined = false;
+  // Creases (crease.h), per edge and per vertex of `mesh`: edge sharpness (infinite on the
+  // boundary), each vertex's crease data (a boundary corner is infinitely sharp under
+  // edge-and-corner, as OpenSubdiv makes it), and whether a vertex has sharpness or a sharp
+  // edge other than the boundary, i.e. whether the faces at it leave the B-spline rules.
+  std::vector<float> edge_sharpness;
+  std::vector<PointCrease> point_crease;
+  std::vector<std::uint8_t> sharp_vertex;
+};
+
+struct CreaseSettings {
+  bool enabled = false;  // honour the soup's `t crease` and `t corner` tags
+  CreaseMethod method = CreaseMethod::kUniform;
 };
 
 // True when every face of the control mesh is a quad.
 bool all_quads(const ControlMesh& control);
 
 // Builds the quad mesh: a copy of the control mesh's topology, or one Catmull-Clark step of it
-// (smooth boundaries; under edge-and-corner, boundary vertices with one face stay put).
-QuadMesh make_quad_mesh(const ControlMesh& control, BoundaryMode mode);
+// (smooth boundaries; under edge-and-corner, boundary vertices with one face stay put; with
+// creases enabled, the crease rules of catmark_rules.h and the sharpness decayed once). Crease
+// tags naming an edge the mesh does not have are ignored, as OpenSubdiv ignores them.
+QuadMesh make_quad_mesh(const ControlMesh& control, BoundaryMode mode, const CreaseSettings& creases = {});
 
 }  // namespace fdtess

@@ -1,5 +1,7 @@
 #include "subd/split.h"
 
+#include "subd/catmark_rules.h"
+
 #include <algorithm>
 
 namespace fdtess {
@@ -14,23 +16,22 @@ Vec3r face_point(const LocalMesh& m, int q) {
   return 0.25 * (m.points[f[0]] + m.points[f[1]] + m.points[f[2]] + m.points[f[3]]);
 }
 
-// Catmull-Clark vertex point: smooth rule inside, B-spline curve rule on the boundary,
-// unchanged at a sharp corner.
-Vec3r vertex_point(const LocalMesh& m, const VertexRing& r, BoundaryMode mode) {
-  const Vec3r v = m.points[r.vertex];
-  if (is_sharp_corner(r, mode)) return v;
-  if (r.boundary) {
-    return 0.125 * (m.points[r.edges.front()] + m.points[r.edges.back()]) + 0.75 * v;
-  }
-  const double n = r.face_count();
-  Vec3r sum{};
-  for (int i = 0; i < r.face_count(); ++i) sum = sum + m.points[r.edges[i]] + face_point(m, r.faces[i]);
-  return ((n - 2.0) / n) * v + (1.0 / (n * n)) * sum;
+// The vertex point of a split corner and the child's crease data. The boundary rule
+// (a + 6v + b) / 8 and the fixed sharp corner are the Crease and Corner rules of its
+// infinitely sharp boundary edges and corner sharpness (catmark_rules.h).
+RefinedPoint vertex_point(const LocalMesh& m, const VertexRing& r, CreaseMethod method, SplitScratch& scratch) {
+  scratch.neighbours.clear();
+  scratch.face_centres.clear();
+  for (int v : r.edges) scratch.neighbours.push_back(m.points[v]);
+  for (int q : r.faces) scratch.face_centres.push_back(face_point(m, q));
+  const VertexStencil stencil{m.points[r.vertex], r.crease, scratch.neighbours, r.sharpness, scratch.face_centres};
+  return catmark_vertex_point(stencil, method);
 }
 
 struct Refiner {
   const LocalMesh& parent;
   LocalMesh& child;
+  CreaseMethod method;
   std::vector<int>& edge_point;  // per directed parent edge slot 4*q+k, child point index
 
   // The child point on edge k of quad q, computed once per undirected edge.
@@ -38,21 +39,27 @@ struct Refiner {
     int& slot = edge_point[4 * q + k];
     if (slot >= 0) return slot;
     const auto& f = parent.quads[q];
-    const Vec3r mid = 0.5 * (parent.points[f[k]] + parent.points[f[(k + 1) & 3]]);
+    const int a = f[k], b = f[(k + 1) & 3];
     const int twin = parent.across[q][k];
-    Vec3r p = mid;
+    EdgeStencil stencil{parent.points[a], parent.points[b], parent.point_crease[a], parent.point_crease[b],
+                        parent.sharpness[q][k], {}, {}};
     if (twin >= 0) {
-      p = 0.5 * mid + 0.25 * (child.points[face_child[q]] + child.points[face_child[twin >> 2]]);
+      stencil.face_a = child.points[face_child[q]];
+      stencil.face_b = child.points[face_child[twin >> 2]];
       edge_point[twin] = static_cast<int>(child.points.size());
+    } else {
+      stencil.sharpness = kInfiniteSharpness;  // a boundary edge: its midpoint
     }
-    slot = child.add_point(p);
+    float half_a = 0, half_b = 0;
+    const RefinedPoint p = catmark_edge_point(stencil, method, half_a, half_b);
+    slot = child.add_point(p.position, p.crease);
     return slot;
   }
 };
 
 }  // namespace
 
-bool split_face(const LocalMesh& parent, int quad, BoundaryMode mode, LocalMesh& child,
+bool split_face(const LocalMesh& parent, int quad, CreaseMethod method, LocalMesh& child,
                 std::array<int, 4>& child_quad, SplitScratch& scratch) {
   const auto corners = parent.quads[quad];
   child.clear();
@@ -61,7 +68,8 @@ bool split_face(const LocalMesh& parent, int quad, BoundaryMode mode, LocalMesh&
   VertexRing& ring = scratch.ring;
   for (int k = 0; k < 4; ++k) {
     if (!collect_ring(parent, quad, k, ring)) return false;
-    vertex_child[k] = child.add_point(vertex_point(parent, ring, mode));
+    const RefinedPoint p = vertex_point(parent, ring, method, scratch);
+    vertex_child[k] = child.add_point(p.position, p.crease);
   }
   const int nq = static_cast<int>(parent.quads.size());
   std::vector<int>& face_child = scratch.face_child;
@@ -69,7 +77,7 @@ bool split_face(const LocalMesh& parent, int quad, BoundaryMode mode, LocalMesh&
   for (int q = 0; q < nq; ++q) face_child[q] = child.add_point(face_point(parent, q));
 
   scratch.edge_point.assign(4 * nq, -1);
-  Refiner refiner{parent, child, scratch.edge_point};
+  Refiner refiner{parent, child, method, scratch.edge_point};
   for (int q = 0; q < nq; ++q) {
     const auto& f = parent.quads[q];
     for (int j = 0; j < 4; ++j) {
@@ -81,8 +89,13 @@ bool split_face(const LocalMesh& parent, int quad, BoundaryMode mode, LocalMesh&
       const int corner_index = static_cast<int>(std::find(corners.begin(), corners.end(), f[j]) - corners.begin());
       const int e_out = refiner.edge_child(q, j, face_child);
       const int e_in = refiner.edge_child(q, jp, face_child);
+      // The child edges along the parent's edges keep their decayed sharpness; the ones
+      // inside the parent face are smooth.
+      const PointCrease& at = parent.point_crease[f[j]];
       child.add_quad({vertex_child[corner_index], e_out, face_child[q], e_in},
-                     {parent.boundary[q][j], false, false, parent.boundary[q][jp]});
+                     {parent.boundary[q][j], false, false, parent.boundary[q][jp]},
+                     {child_edge_sharpness(parent.sharpness[q][j], at, method), 0.0f, 0.0f,
+                      child_edge_sharpness(parent.sharpness[q][jp], at, method)});
       if (q == quad) child_quad[j] = static_cast<int>(child.quads.size()) - 1;
     }
   }
@@ -104,11 +117,11 @@ int extract_neighbourhood(const LocalMesh& src, int quad, LocalMesh& dst, SplitS
     std::array<int, 4> g{};
     for (int j = 0; j < 4; ++j) {
       int& r = remap[f[j]];
-      if (r < 0) r = dst.add_point(src.points[f[j]]);
+      if (r < 0) r = dst.add_point(src.points[f[j]], src.point_crease[f[j]]);
       g[j] = r;
     }
     if (q == quad) result = static_cast<int>(dst.quads.size());
-    dst.add_quad(g, src.boundary[q]);
+    dst.add_quad(g, src.boundary[q], src.sharpness[q]);
   }
   dst.link();
   return result;

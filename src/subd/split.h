@@ -1,7 +1,7 @@
 #pragma once
 // One local Catmull-Clark step around a face (the recursive splitter of the paper, section on
 // irregular patches; rules of OpenSubdiv's Sdc Catmark scheme with smooth boundaries as
-// infinitely sharp creases). Only the points that the face's four children need are computed:
+// infinitely sharp creases, and the crease rules of catmark_rules.h). Only the points that the face's four children need are computed:
 // the vertex points of the face's corners, the edge points of the edges at those corners and
 // the face points of the faces around them. The refined local mesh therefore holds exactly the
 // children's neighbourhoods, so the working set stays O(valence) at every level.
@@ -15,13 +15,15 @@ namespace fdtess {
 struct SplitScratch {
   VertexRing ring;
   std::vector<int> face_child, edge_point, remap;
+  std::vector<Vec3r> neighbours, face_centres;
 };
 
 // Refines the neighbourhood of `quad` in `parent` into `child`. child_quad[k] is the child of
 // the face at its corner k; its corner 0 is the child of that corner, its corner 1 the midpoint
 // child of edge k, corner 2 the face point, corner 3 the child of edge k-1 (OpenSubdiv's child
-// face order). Returns false if a corner's ring is incomplete in `parent`.
-bool split_face(const LocalMesh& parent, int quad, BoundaryMode mode, LocalMesh& child,
+// face order). The child's sharpness decays by `method`. Returns false if a corner's ring is
+// incomplete in `parent`.
+bool split_face(const LocalMesh& parent, int quad, CreaseMethod method, LocalMesh& child,
                 std::array<int, 4>& child_quad, SplitScratch& scratch);
 
 // Copies into `dst` the quads of `src` that touch a corner of `quad`, and returns the index of

@@ -35,7 +35,8 @@ ControlGrid to_face_orientation(const ControlGrid& g, int turns) {
 
 }  // namespace
 
-FacePlanner::FacePlanner(BoundaryMode mode, int max_valence) : mode_(mode) {
+FacePlanner::FacePlanner(BoundaryMode mode, CreaseMethod method, int max_valence)
+    : mode_(mode), method_(method) {
   const std::size_t quads = neighbourhood_quads(max_valence), points = neighbourhood_points(max_valence);
   // A split of a neighbourhood makes at most 4 child quads per quad at the face's corners and
   // a point per quad, per edge at a corner and per corner.
@@ -79,13 +80,13 @@ void FacePlanner::add_corner_points(const LocalMesh& mesh, int quad, const Frame
     if (!collect_ring(mesh, quad, k, ring_)) continue;  // cannot happen for a planned face
     int a = kCornerOffset[k][0] * frame.size, b = kCornerOffset[k][1] * frame.size;
     rotate(frame.turns, a, b);
-    out.points.push_back({frame.oi + a, frame.oj + b, limit_of(mesh, ring_, mode_)});
+    out.points.push_back({frame.oi + a, frame.oj + b, limit_of(mesh, ring_, quad, method_)});
   }
 }
 
 bool FacePlanner::split_once(const LocalMesh& mesh, const Work& item, FacePlan& out) {
   std::array<int, 4> child_quad{};
-  if (!split_face(mesh, item.quad, mode_, refined_, child_quad, scratch_)) return false;
+  if (!split_face(mesh, item.quad, method_, refined_, child_quad, scratch_)) return false;
   const int half = item.frame.size / 2;
   int reusable = item.slot;  // the parent's neighbourhood is copied into refined_ by now
   ControlGrid grid;

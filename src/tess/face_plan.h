@@ -55,7 +55,7 @@ class FacePlanner {
  public:
   // `max_valence`: the most faces around any vertex of the mesh; the planner reserves its
   // buffers for it up front, so tessellating allocates nothing further at any depth.
-  FacePlanner(BoundaryMode mode, int max_valence);
+  FacePlanner(BoundaryMode mode, CreaseMethod method, int max_valence);
 
   // Plans face `quad` of `neighbourhood` (which must hold the complete rings of its corners)
   // at `depth` in 0..kMaxDepth. Returns false if the local refinement failed (a ring was
@@ -84,6 +84,7 @@ class FacePlanner {
   // grow with the depth: refined_ always receives a split, each slot an irregular child's
   // neighbourhood. A chain of splits reuses its own slot level after level.
   BoundaryMode mode_;
+  CreaseMethod method_;
   LocalMesh refined_;
   std::deque<LocalMesh> slots_;  // a deque: references stay valid while it grows
   std::vector<int> free_slots_;

@@ -9,7 +9,7 @@ int NeighbourhoodGatherer::local_index(VertexIndex v, LocalMesh& out) {
   for (const auto& [mv, li] : local_)
     if (mv == v.idx()) return li;
   const Point3& p = quads_.mesh.point(v);
-  const int li = out.add_point({p.x(), p.y(), p.z()});
+  const int li = out.add_point({p.x(), p.y(), p.z()}, quads_.point_crease[v.idx()]);
   local_.emplace_back(static_cast<std::uint32_t>(v.idx()), li);
   return li;
 }
@@ -18,13 +18,15 @@ void NeighbourhoodGatherer::add_face(HalfedgeIndex start, LocalMesh& out) {
   const SurfaceMesh& m = quads_.mesh;
   std::array<int, 4> corners{};
   std::array<bool, 4> border{};
+  std::array<float, 4> sharpness{};
   HalfedgeIndex h = start;
   for (int k = 0; k < 4; ++k) {
     corners[k] = local_index(m.source(h), out);
     border[k] = m.is_border(m.opposite(h));
+    sharpness[k] = quads_.edge_sharpness[m.edge(h).idx()];
     h = m.next(h);
   }
-  out.add_quad(corners, border);
+  out.add_quad(corners, border, sharpness);
 }
 
 bool NeighbourhoodGatherer::gather_interior_regular(FaceIndex face, ControlGrid& grid) const {
@@ -43,6 +45,7 @@ bool NeighbourhoodGatherer::gather_interior_regular(FaceIndex face, ControlGrid&
   };
   HalfedgeIndex out_edge = quads_.first_halfedge[face];
   for (int k = 0; k < 4; ++k, out_edge = m.next(out_edge)) {
+    if (quads_.sharp_vertex[m.source(out_edge).idx()]) return false;  // creases: not a B-spline
     HalfedgeIndex o = out_edge;
     for (int i = 0; i < 4; ++i) {
       if (m.is_border(o) || m.is_border(m.opposite(o))) return false;

@@ -96,7 +96,9 @@ Tessellator::Tessellator(const ControlMesh& control, const TessellationOptions& 
   if (!quads && options.depth < 1)
     throw UsageError("depth 0 needs an all-quad mesh: this mesh has non-quad faces, which take one subdivision level");
   check_valences(control, !quads);
-  quads_ = make_quad_mesh(control, options.boundary);
+  if (options.crease_method) crease_method_ = *options.crease_method;
+  else if (control.soup.crease_method == "chaikin") crease_method_ = CreaseMethod::kChaikin;
+  quads_ = make_quad_mesh(control, options.boundary, {options.creases, crease_method_});
   face_depth_ = quads ? options.depth : options.depth - 1;
   for (VertexIndex v : quads_.mesh.vertices())
     max_valence_ = std::max(max_valence_, static_cast<int>(quads_.mesh.degree(v)));
@@ -107,9 +109,8 @@ Tessellator::Tessellator(const ControlMesh& control, const TessellationOptions& 
 
 struct TessellationWorker::State {
   State(const Tessellator& t, const TessellationOptions& o, int max_valence, const QuadMesh& quads)
-      : gatherer(quads), planner(o.boundary, max_valence), emitter(o.normals), normals(o.normals) {
+      : gatherer(quads), planner(o.boundary, t.crease_method_, max_valence), emitter(o.normals), normals(o.normals) {
     neighbourhood.reserve(neighbourhood_quads(max_valence), neighbourhood_points(max_valence));
-    (void)t;
   }
   LocalMesh neighbourhood;
   NeighbourhoodGatherer gatherer;

@@ -5,6 +5,7 @@
 // Memory: the quad mesh (O(input)) plus O(max valence) per run; nothing grows with the depth.
 #include <cstddef>
 #include <memory>
+#include <optional>
 
 #include "subd/quad_mesh.h"
 #include "tess/sample_sink.h"
@@ -14,6 +15,10 @@ namespace fdtess {
 struct TessellationOptions {
   int depth = 3;  // 0..kMaxDepth; at least 1 for a mesh with non-quad faces
   BoundaryMode boundary = BoundaryMode::kEdgeAndCorner;
+  // Honour the mesh's `t crease` and `t corner` tags (false: every edge and vertex smooth).
+  bool creases = true;
+  // How semi-sharp creases decay; unset: the mesh's `t creasemethod` tag, else uniform.
+  std::optional<CreaseMethod> crease_method;
   bool normals = true;
   // Worker threads for run(); the output is bit-identical for every count
   // (parallel_tessellation.h).
@@ -48,6 +53,7 @@ class Tessellator {
   TessellationOptions options_;
   int face_depth_;
   int max_valence_ = 4;
+  CreaseMethod crease_method_ = CreaseMethod::kUniform;
 };
 
 // The per-thread state of a tessellation: reusable buffers reserved for the mesh's largest

@@ -1,0 +1,213 @@
+// Creases and corners against OpenSubdiv: every sample's position and normal compared with
+// Far's limit at the same (face, u, v), the crease and corner tags fed to Far (with_creases).
+//
+// The reference is refined to max(depth, decay) levels, `decay` being the levels after which
+// every semi-sharp edge and vertex of the shape has decayed to smooth: Far's Limit() at a level
+// where sharpness is left treats it as infinite, while fdtess subdivides such a neighbourhood
+// on until it has decayed (limit_masks.h), so the two agree only once the reference has gone as
+// deep. A depth-r sample (i, j) is the reference's sample (i, j) * 2^(R - r).
+//
+// Tolerances, and why they hold:
+// - positions within 1e-6 of the bounding-box diagonal: both sides evaluate the exact limit in
+//   double (sharpness in float on both sides, as Sdc has it);
+// - normals within 1e-4 rad at samples that are neither extraordinary corners nor on a sharp
+//   feature: both are exact tangent planes; 1e-2 rad at extraordinary corners, as in
+//   test_tessellator_vs_osd.cpp;
+// - on an interior crease or at a corner the surface has a normal per side (per face at a
+//   corner) and Far's is one of them, so ours is compared with the tangent plane of the face
+//   itself, from second-order one-sided differences of the reference's own samples along the
+//   face's lattice lines of a level-6 (or deeper) reference: their error is O(h^2) for its
+//   spacing h = 2^-6, within 1e-2 rad (larger at an extraordinary corner, left out there).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <memory>
+
+#include "osd_reference.h"
+#include "tess_test_support.h"
+
+namespace fdtess::testing {
+namespace {
+
+struct Case {
+  const char* mesh;
+  int min_depth = 1, max_depth = 6;
+};
+
+std::string case_name(const ::testing::TestParamInfo<Case>& info) {
+  std::string s = info.param.mesh;
+  s = s.substr(s.find_last_of('/') + 1);
+  return s.substr(0, s.find('.'));
+}
+
+double angle_between(const Vec3r& a, const Vec3r& b) {
+  const Vec3r c = cross(a, b);
+  return std::atan2(std::sqrt(dot(c, c)), dot(a, b));
+}
+
+// Levels until the last semi-sharp value has decayed: sharpness falls by at least 1 per level
+// under both methods, so ceil of the largest finite value.
+int decay_levels(const PolygonSoup& soup) {
+  float most = 0;
+  for (const CreaseTag& c : soup.creases)
+    if (c.sharpness < 10.0f) most = std::max(most, c.sharpness);
+  for (const CornerTag& c : soup.corners)
+    if (c.sharpness < 10.0f) most = std::max(most, c.sharpness);
+  return static_cast<int>(std::ceil(most));
+}
+
+struct CornerKind {
+  bool extraordinary = false;
+  bool interior_valence2 = false;  // the limit normal's sign is undefined there
+};
+
+// Corner k of quad-mesh face f is extraordinary when its vertex is not a regular B-spline corner.
+CornerKind corner_kind(const QuadMesh& q, FaceIndex f, int k, BoundaryMode mode) {
+  const SurfaceMesh& m = q.mesh;
+  HalfedgeIndex h = q.first_halfedge[f];
+  for (int s = 0; s < k; ++s) h = m.next(h);
+  const VertexIndex v = m.source(h);
+  int faces = 0;
+  bool boundary = false;
+  for (HalfedgeIndex g : CGAL::halfedges_around_target(m.halfedge(v), m)) {
+    if (m.is_border(g)) boundary = true;
+    else ++faces;
+  }
+  if (!boundary) return {faces != 4, faces == 2};
+  return {!(faces == 2 || (faces == 1 && mode == BoundaryMode::kEdgeAndCorner)), false};
+}
+
+int corner_of(int i, int j, int n) {
+  if (i == 0 && j == 0) return 0;
+  if (i == n && j == 0) return 1;
+  if (i == n && j == n) return 2;
+  if (i == 0 && j == n) return 3;
+  return -1;
+}
+
+struct Errors {
+  double position = 0, normal = 0, normal_at_ev = 0, normal_on_sharp = 0;
+  std::size_t samples = 0, sharp_samples = 0;
+};
+
+// The tangent plane of the (sub-)face at reference sample (i, j), from its own lattice lines.
+Vec3r face_normal(const OsdReference& ref, int face, int sub, int i, int j) {
+  const int n = ref.lattice_size();
+  auto p = [&](int a, int b) { return to_vec3(ref.at(face, sub, a, b).position); };
+  auto derivative = [&](bool along_u) {
+    const int s = along_u ? (i + 2 <= n ? 1 : -1) : (j + 2 <= n ? 1 : -1);
+    auto at = [&](int t) { return along_u ? p(i + s * t, j) : p(i, j + s * t); };
+    return static_cast<double>(s) * (-3.0 * at(0) + 4.0 * at(1) - 1.0 * at(2));
+  };
+  return normalized(cross(derivative(true), derivative(false)));
+}
+
+// `fine`: a reference at a level of its own (kFineLevel or deeper), for the differences.
+Errors compare(const ControlMesh& control, const OsdReference& ref, const OsdReference& fine, int depth,
+               BoundaryMode mode) {
+  TessellationOptions options;
+  options.depth = depth;
+  options.boundary = mode;
+  const Tessellator tess(control, options);
+  CollectingSink sink;
+  tess.run(sink);
+  EXPECT_EQ(sink.order_errors, 0);
+
+  const int n = tess.lattice_size();
+  const int scale = ref.lattice_size() / n;
+  EXPECT_EQ(scale * n, ref.lattice_size());
+  const auto [lo, hi] = ref.bounding_box();
+  const double diag = std::sqrt(dot(to_vec3(hi) - to_vec3(lo), to_vec3(hi) - to_vec3(lo)));
+  const QuadMesh& q = tess.quad_mesh();
+  Errors e;
+  for (const auto& [key, ours] : sink.all()) {
+    const auto [face, i, j] = key;
+    const int base = static_cast<int>(q.base_face[face]);
+    const int sub = q.refined ? static_cast<int>(q.sub_face[face]) : -1;
+    const LimitSample& theirs = ref.at(base, sub, i * scale, j * scale);
+    const Vec3r d = ours.position - to_vec3(theirs.position);
+    e.position = std::max(e.position, std::sqrt(dot(d, d)) / diag);
+    ++e.samples;
+    const int corner = corner_of(i, j, n);
+    const CornerKind kind = corner >= 0 ? corner_kind(q, FaceIndex(face), corner, mode) : CornerKind{};
+    if (theirs.sharp) {
+      if (kind.extraordinary) continue;  // neither side has a parameterisation to difference there
+      ++e.sharp_samples;
+      const int fine_scale = fine.lattice_size() / n;
+      const Vec3r fd = face_normal(fine, base, sub, i * fine_scale, j * fine_scale);
+      e.normal_on_sharp = std::max(e.normal_on_sharp, angle_between(ours.normal, fd));
+      continue;
+    }
+    const Vec3r their_normal = to_vec3(theirs.normal);
+    if (dot(their_normal, their_normal) == 0.0) continue;
+    double angle = angle_between(ours.normal, their_normal);
+    // Far orients an interior valence-2 normal by whichever face its ring starts at; ours
+    // takes the face being tessellated. Compare the lines, not their signs.
+    if (kind.interior_valence2) angle = std::min(angle, M_PI - angle);
+    double& worst = kind.extraordinary ? e.normal_at_ev : e.normal;
+    worst = std::max(worst, angle);
+  }
+  return e;
+}
+
+// The level of the reference whose samples give the tangent planes on sharp features.
+constexpr int kFineLevel = 6;
+
+class CreasesVsOpenSubdiv : public ::testing::TestWithParam<Case> {};
+
+TEST_P(CreasesVsOpenSubdiv, MatchesLimitPositionsAndNormals) {
+  const ControlMesh control = load_mesh(GetParam().mesh);
+  const BoundaryMode mode = control.soup.boundary_tag.value_or(BoundaryMode::kEdgeAndCorner);
+  OsdReference::Options options;
+  options.boundary = mode;
+  options.with_creases = true;
+  options.depth = std::max(kFineLevel, decay_levels(control.soup));
+  const OsdReference fine(control.soup, options);
+  std::unique_ptr<OsdReference> ref;
+  for (int depth = GetParam().min_depth; depth <= GetParam().max_depth; ++depth) {
+    SCOPED_TRACE("depth " + std::to_string(depth));
+    const int level = std::max(depth, decay_levels(control.soup));
+    if (level != fine.depth() && (!ref || ref->depth() != level)) {
+      options.depth = level;
+      ref = std::make_unique<OsdReference>(control.soup, options);
+    }
+    const Errors e = compare(control, level == fine.depth() ? fine : *ref, fine, depth, mode);
+    std::cout << "  depth " << depth << " (reference level " << level << "): " << e.samples << " samples, position " << e.position
+              << " x diagonal, normal " << e.normal << " rad, at EVs " << e.normal_at_ev
+              << " rad, on sharp features " << e.normal_on_sharp << " rad (" << e.sharp_samples
+              << " samples)\n";
+    EXPECT_LE(e.position, 1e-6);
+    EXPECT_LE(e.normal, 1e-4);
+    EXPECT_LE(e.normal_at_ev, 1e-2);
+    EXPECT_LE(e.normal_on_sharp, 1e-2);
+    EXPECT_GT(e.samples, 0u);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    OpenSubdivCreaseShapes, CreasesVsOpenSubdiv,
+    ::testing::Values(Case{"tests/data/osd/catmark_cube_creases0.obj"},
+                      Case{"tests/data/osd/catmark_cube_creases1.obj"},
+                      Case{"tests/data/osd/catmark_cube_creases2.obj"},
+                      Case{"tests/data/osd/catmark_cube_corner0.obj"},
+                      Case{"tests/data/osd/catmark_cube_corner4.obj"},
+                      Case{"tests/data/osd/catmark_pyramid_creases0.obj"},
+                      Case{"tests/data/osd/catmark_pyramid_creases1.obj"},
+                      Case{"tests/data/osd/catmark_tent_creases0.obj"},
+                      Case{"tests/data/osd/catmark_tent_creases1.obj"},
+                      Case{"tests/data/osd/catmark_torus_creases0.obj"},
+                      Case{"tests/data/osd/catmark_single_crease.obj"},
+                      Case{"tests/data/osd/catmark_edgecorner.obj"},
+                      Case{"tests/data/osd/catmark_chaikin0.obj"},
+                      Case{"tests/data/osd/catmark_chaikin1.obj"},
+                      Case{"tests/data/osd/catmark_chaikin2.obj"},
+                      Case{"tests/data/osd/catmark_dart_edgecorner.obj"},
+                      // Sdc puts an interior valence-2 vertex at its level-r position, which
+                      // depends on r: compared only where the reference level is the depth.
+                      Case{"tests/data/osd/catmark_val2_interior.obj", 5, 6}),
+    case_name);
+
+}  // namespace
+}  // namespace fdtess::testing
