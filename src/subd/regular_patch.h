@@ -2,7 +2,9 @@
 // The 16 control points of a regular face as a uniform bicubic B-spline patch (the paper's
 // regular case). Boundary faces get phantom points by linear extrapolation (p = 2 b - i), the
 // B-spline boundary rule that makes the boundary curve interpolate like OpenSubdiv's smooth
-// boundary (an infinitely sharp crease) and, applied twice, a sharp corner.
+// boundary (an infinitely sharp crease) and, applied twice, a sharp corner. An infinitely sharp
+// crease or corner along the face's edges is treated the same way: the faces beyond it are
+// replaced by phantoms (regular_patch.cpp says when that is exact).
 #include <array>
 
 #include "subd/local_mesh.h"
