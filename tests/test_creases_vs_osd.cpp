@@ -34,12 +34,13 @@ namespace {
 struct Case {
   const char* mesh;
   int min_depth = 1, max_depth = 6;
+  bool chaikin = false;  // override the file's creasemethod with chaikin, on both sides
 };
 
 std::string case_name(const ::testing::TestParamInfo<Case>& info) {
   std::string s = info.param.mesh;
   s = s.substr(s.find_last_of('/') + 1);
-  return s.substr(0, s.find('.'));
+  return s.substr(0, s.find('.')) + (info.param.chaikin ? "_Chaikin" : "");
 }
 
 double angle_between(const Vec3r& a, const Vec3r& b) {
@@ -155,10 +156,8 @@ Errors compare(const ControlMesh& control, const OsdReference& ref, const OsdRef
 // The level of the reference whose samples give the tangent planes on sharp features.
 constexpr int kFineLevel = 6;
 
-class CreasesVsOpenSubdiv : public ::testing::TestWithParam<Case> {};
-
-TEST_P(CreasesVsOpenSubdiv, MatchesLimitPositionsAndNormals) {
-  const ControlMesh control = load_mesh(GetParam().mesh);
+void check_all_depths(ControlMesh control, const Case& c) {
+  if (c.chaikin) control.soup.crease_method = "chaikin";
   const BoundaryMode mode = control.soup.boundary_tag.value_or(BoundaryMode::kEdgeAndCorner);
   OsdReference::Options options;
   options.boundary = mode;
@@ -166,7 +165,7 @@ TEST_P(CreasesVsOpenSubdiv, MatchesLimitPositionsAndNormals) {
   options.depth = std::max(kFineLevel, decay_levels(control.soup));
   const OsdReference fine(control.soup, options);
   std::unique_ptr<OsdReference> ref;
-  for (int depth = GetParam().min_depth; depth <= GetParam().max_depth; ++depth) {
+  for (int depth = c.min_depth; depth <= c.max_depth; ++depth) {
     SCOPED_TRACE("depth " + std::to_string(depth));
     const int level = std::max(depth, decay_levels(control.soup));
     if (level != fine.depth() && (!ref || ref->depth() != level)) {
@@ -183,6 +182,25 @@ TEST_P(CreasesVsOpenSubdiv, MatchesLimitPositionsAndNormals) {
     EXPECT_LE(e.normal_at_ev, 1e-2);
     EXPECT_LE(e.normal_on_sharp, 1e-2);
     EXPECT_GT(e.samples, 0u);
+  }
+}
+
+class CreasesVsOpenSubdiv : public ::testing::TestWithParam<Case> {};
+
+TEST_P(CreasesVsOpenSubdiv, MatchesLimitPositionsAndNormals) {
+  check_all_depths(load_mesh(GetParam().mesh), GetParam());
+}
+
+// The shapes' semi-sharp creases have one value along each crease, where Chaikin's rule decays
+// as the uniform one does; here the pyramid's base loop gets 0.5, 1.5, 2.5 and 3.5, so that its
+// first global step (the pyramid has triangles) and the splitter average them.
+TEST(CreasesVsOpenSubdivGenerated, ChaikinAveragesAVaryingCreaseAfterTheFirstStep) {
+  for (bool chaikin : {false, true}) {
+    SCOPED_TRACE(chaikin ? "chaikin" : "uniform");
+    ControlMesh control = load_mesh("tests/data/osd/catmark_pyramid_creases1.obj");
+    ASSERT_EQ(control.soup.creases.size(), 4u);
+    for (std::size_t i = 0; i < 4; ++i) control.soup.creases[i].sharpness = 0.5f + static_cast<float>(i);
+    check_all_depths(std::move(control), Case{"pyramid", 1, 6, chaikin});
   }
 }
 
@@ -204,6 +222,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"tests/data/osd/catmark_chaikin1.obj"},
                       Case{"tests/data/osd/catmark_chaikin2.obj"},
                       Case{"tests/data/osd/catmark_dart_edgecorner.obj"},
+                      Case{"tests/data/osd/catmark_edgeonly.obj"},
+                      Case{"tests/data/osd/catmark_helmet.obj"},
                       // Sdc puts an interior valence-2 vertex at its level-r position, which
                       // depends on r: compared only where the reference level is the depth.
                       Case{"tests/data/osd/catmark_val2_interior.obj", 5, 6}),

@@ -69,8 +69,11 @@ void finish_tables(const SurfaceMesh& m, BoundaryMode mode, CreaseTables& t) {
       else sharp_edge = sharp_edge || is_sharp(s);
       if (!m.is_border(h)) ++faces;
     }
-    if (border && faces == 1 && mode == BoundaryMode::kEdgeAndCorner) c.vertex = kInfiniteSharpness;
-    t.sharp[v.idx()] = sharp_edge || (is_sharp(c.vertex) && !(border && faces == 1)) ? 1 : 0;
+    // A boundary corner under edge-and-corner is infinitely sharp whatever its tag says, and
+    // the smooth rules already keep it in place.
+    const bool corner = border && faces == 1 && mode == BoundaryMode::kEdgeAndCorner;
+    if (corner) c.vertex = kInfiniteSharpness;
+    t.sharp[v.idx()] = sharp_edge || (is_sharp(c.vertex) && !corner) ? 1 : 0;
   }
 }
 
