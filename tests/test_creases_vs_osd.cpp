@@ -229,5 +229,27 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"tests/data/osd/catmark_val2_interior.obj", 5, 6}),
     case_name);
 
+// Where sharpness is left at the depth, Far's Limit() takes it as infinite and so misses the
+// limit surface; fdtess decays it first. The tent's crease of sharpness 2 at depth 1: the
+// level-1 reference is off by more than 1e-3 of the diagonal, the level-2 one matches.
+TEST(CreasesVsOpenSubdivGenerated, LeftoverSharpnessDecaysInsteadOfStayingInfinite) {
+  const ControlMesh control = load_mesh("tests/data/osd/catmark_tent_creases0.obj");
+  const BoundaryMode mode = control.soup.boundary_tag.value_or(BoundaryMode::kEdgeAndCorner);
+  auto reference = [&](int level) {
+    OsdReference::Options options;
+    options.depth = level;
+    options.boundary = mode;
+    options.with_creases = true;
+    return OsdReference(control.soup, options);
+  };
+  const OsdReference fine = reference(kFineLevel);
+  const Errors at_depth = compare(control, reference(1), fine, 1, mode);
+  const Errors decayed = compare(control, reference(2), fine, 1, mode);
+  std::cout << "  depth 1 against Far at level 1: " << at_depth.position << " x diagonal; at level 2: "
+            << decayed.position << "\n";
+  EXPECT_GT(at_depth.position, 1e-3);
+  EXPECT_LE(decayed.position, 1e-6);
+}
+
 }  // namespace
 }  // namespace fdtess::testing

@@ -88,15 +88,21 @@ long long heap_growth_of_run(const ControlMesh& control, int depth, BoundaryMode
 struct MemoryCase {
   const char* mesh;
   BoundaryMode mode;
+  // The depth compared with 10. A semi-sharp crease of sharpness s keeps the faces along it
+  // irregular for ceil(s) levels, so the plan of such a face grows with the depth until then
+  // (by up to 2^ceil(s) sub-patches) and stays flat after: compare from that depth on.
+  int from_depth = 2;
 };
 
 class TessellatorMemory : public ::testing::TestWithParam<MemoryCase> {};
 
 TEST_P(TessellatorMemory, HeapUseDoesNotGrowWithDepth) {
   const ControlMesh control = load_mesh(GetParam().mesh);
-  const long long at2 = heap_growth_of_run(control, 2, GetParam().mode);
+  const int from = GetParam().from_depth;
+  const long long at2 = heap_growth_of_run(control, from, GetParam().mode);
   const long long at10 = heap_growth_of_run(control, 10, GetParam().mode);
-  std::cout << "  " << GetParam().mesh << ": heap growth " << at2 << " B at depth 2, " << at10 << " B at depth 10\n";
+  std::cout << "  " << GetParam().mesh << ": heap growth " << at2 << " B at depth " << from << ", " << at10
+            << " B at depth 10\n";
   EXPECT_GT(at2, 0) << "the counter sees the tessellator's working buffers";
   EXPECT_LE(at10, at2);
 }
@@ -106,7 +112,11 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(MemoryCase{"data/torus_4x4.obj", BoundaryMode::kEdgeAndCorner},
                       MemoryCase{"data/cube.obj", BoundaryMode::kEdgeAndCorner},
                       MemoryCase{"data/open_grid.obj", BoundaryMode::kEdgeOnly},
-                      MemoryCase{"tests/data/osd/catmark_pole64.obj", BoundaryMode::kEdgeAndCorner}));
+                      MemoryCase{"tests/data/osd/catmark_pole64.obj", BoundaryMode::kEdgeAndCorner},
+                      // Creases: infinitely sharp ones with corners, semi-sharp ones decaying.
+                      MemoryCase{"tests/data/osd/catmark_cube_creases2.obj", BoundaryMode::kEdgeAndCorner},
+                      MemoryCase{"tests/data/osd/catmark_tent_creases1.obj", BoundaryMode::kEdgeAndCorner},
+                      MemoryCase{"tests/data/osd/catmark_single_crease.obj", BoundaryMode::kEdgeAndCorner, 6}));
 
 }  // namespace
 }  // namespace fdtess::testing
