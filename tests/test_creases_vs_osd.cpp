@@ -17,7 +17,9 @@
 //   corner) and Far's is one of them, so ours is compared with the tangent plane of the face
 //   itself, from second-order one-sided differences of the reference's own samples along the
 //   face's lattice lines of a level-6 (or deeper) reference: their error is O(h^2) for its
-//   spacing h = 2^-6, within 1e-2 rad (larger at an extraordinary corner, left out there).
+//   spacing h = 2^-6, within 1e-2 rad. At an extraordinary corner the face's parameterisation
+//   is not smooth and the differences converge only like h^(2/3) or so (catmark_cube_corner4:
+//   1.9e-2 rad at h = 2^-6, 7.4e-3 at 2^-8, towards our value): within 5e-2 rad there.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -89,7 +91,7 @@ int corner_of(int i, int j, int n) {
 }
 
 struct Errors {
-  double position = 0, normal = 0, normal_at_ev = 0, normal_on_sharp = 0;
+  double position = 0, normal = 0, normal_at_ev = 0, normal_on_sharp = 0, normal_on_sharp_ev = 0;
   std::size_t samples = 0, sharp_samples = 0;
 };
 
@@ -134,11 +136,11 @@ Errors compare(const ControlMesh& control, const OsdReference& ref, const OsdRef
     const int corner = corner_of(i, j, n);
     const CornerKind kind = corner >= 0 ? corner_kind(q, FaceIndex(face), corner, mode) : CornerKind{};
     if (theirs.sharp) {
-      if (kind.extraordinary) continue;  // neither side has a parameterisation to difference there
       ++e.sharp_samples;
       const int fine_scale = fine.lattice_size() / n;
       const Vec3r fd = face_normal(fine, base, sub, i * fine_scale, j * fine_scale);
-      e.normal_on_sharp = std::max(e.normal_on_sharp, angle_between(ours.normal, fd));
+      double& worst = kind.extraordinary ? e.normal_on_sharp_ev : e.normal_on_sharp;
+      worst = std::max(worst, angle_between(ours.normal, fd));
       continue;
     }
     const Vec3r their_normal = to_vec3(theirs.normal);
@@ -175,12 +177,13 @@ void check_all_depths(ControlMesh control, const Case& c) {
     const Errors e = compare(control, level == fine.depth() ? fine : *ref, fine, depth, mode);
     std::cout << "  depth " << depth << " (reference level " << level << "): " << e.samples << " samples, position " << e.position
               << " x diagonal, normal " << e.normal << " rad, at EVs " << e.normal_at_ev
-              << " rad, on sharp features " << e.normal_on_sharp << " rad (" << e.sharp_samples
-              << " samples)\n";
+              << " rad, on sharp features " << e.normal_on_sharp << " rad, at sharp EVs "
+              << e.normal_on_sharp_ev << " rad (" << e.sharp_samples << " samples)\n";
     EXPECT_LE(e.position, 1e-6);
     EXPECT_LE(e.normal, 1e-4);
     EXPECT_LE(e.normal_at_ev, 1e-2);
     EXPECT_LE(e.normal_on_sharp, 1e-2);
+    EXPECT_LE(e.normal_on_sharp_ev, 5e-2);
     EXPECT_GT(e.samples, 0u);
   }
 }

@@ -24,6 +24,9 @@ inline constexpr int kMaxDepth = 12;
 // Most sub-patches and mask points one face can need: the first split can leave four
 // irregular children (a face with four extraordinary corners), each a chain of splits that
 // places 3 regular children per level; each chain ends in one small quad of 4 mask points.
+// A face along a semi-sharp crease of sharpness s can need more (up to ~2^ceil(s) times as
+// many, the crease splitting its faces until it decays): the plan's vectors then grow to that
+// once, and no further with the depth.
 inline constexpr int kMaxPlacedPatches = 4 * 3 * kMaxDepth + 4;
 inline constexpr int kMaxPlacedPoints = 4 * 4 + 4;
 
