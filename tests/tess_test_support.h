@@ -5,8 +5,11 @@
 #include <tuple>
 #include <vector>
 
+#include <CGAL/boost/graph/iterator.h>
+
 #include "io/obj_reader.h"
 #include "mesh/control_mesh.h"
+#include "subd/quad_mesh.h"
 #include "tess/tessellator.h"
 
 namespace fdtess::testing {
@@ -17,6 +20,37 @@ inline std::string source_path(const std::string& relative) {
 
 inline ControlMesh load_mesh(const std::string& relative) {
   return build_control_mesh(read_obj_file(source_path(relative)));
+}
+
+// What corner `k` of quad-mesh face `f` is, for the comparisons with OpenSubdiv: extraordinary
+// where the surface is not a B-spline there (smooth rules only; creases are the caller's).
+struct CornerKind {
+  bool extraordinary = false;
+  bool interior_valence2 = false;  // the limit normal's sign is undefined there
+};
+
+inline CornerKind corner_kind(const QuadMesh& q, FaceIndex f, int k, BoundaryMode mode) {
+  const SurfaceMesh& m = q.mesh;
+  HalfedgeIndex h = q.first_halfedge[f];
+  for (int s = 0; s < k; ++s) h = m.next(h);
+  const VertexIndex v = m.source(h);
+  int faces = 0;
+  bool boundary = false;
+  for (HalfedgeIndex g : CGAL::halfedges_around_target(m.halfedge(v), m)) {
+    if (m.is_border(g)) boundary = true;
+    else ++faces;
+  }
+  if (!boundary) return {faces != 4, faces == 2};
+  return {!(faces == 2 || (faces == 1 && mode == BoundaryMode::kEdgeAndCorner)), false};
+}
+
+// Which corner of an N x N lattice (i, j) is, or -1.
+inline int corner_of(int i, int j, int n) {
+  if (i == 0 && j == 0) return 0;
+  if (i == n && j == 0) return 1;
+  if (i == n && j == n) return 2;
+  if (i == 0 && j == n) return 3;
+  return -1;
 }
 
 struct CollectedSample {

@@ -38,35 +38,6 @@ double angle_between(const Vec3r& a, const Vec3r& b) {
   return std::atan2(std::sqrt(dot(c, c)), dot(a, b));
 }
 
-struct CornerKind {
-  bool extraordinary = false;
-  bool interior_valence2 = false;  // the limit normal's sign is undefined there
-};
-
-// What corner `k` of quad-mesh face `f` is: extraordinary where the surface is not a B-spline.
-CornerKind corner_kind(const QuadMesh& q, FaceIndex f, int k, BoundaryMode mode) {
-  const SurfaceMesh& m = q.mesh;
-  HalfedgeIndex h = q.first_halfedge[f];
-  for (int s = 0; s < k; ++s) h = m.next(h);
-  const VertexIndex v = m.source(h);
-  int faces = 0;
-  bool boundary = false;
-  for (HalfedgeIndex g : CGAL::halfedges_around_target(m.halfedge(v), m)) {
-    if (m.is_border(g)) boundary = true;
-    else ++faces;
-  }
-  if (!boundary) return {faces != 4, faces == 2};
-  return {!(faces == 2 || (faces == 1 && mode == BoundaryMode::kEdgeAndCorner)), false};
-}
-
-int corner_of(int i, int j, int n) {
-  if (i == 0 && j == 0) return 0;
-  if (i == n && j == 0) return 1;
-  if (i == n && j == n) return 2;
-  if (i == 0 && j == n) return 3;
-  return -1;
-}
-
 struct Errors {
   double position = 0, normal = 0, normal_at_ev = 0;
   std::size_t samples = 0, undefined_normals = 0;
