@@ -17,7 +17,10 @@ const GltfFileAccess& access_of(void* user_data) { return *static_cast<const Glt
 // Only the first is ours to read from; with no folder both are the current one.
 bool under_base(const std::string& path, const GltfFileAccess& access) {
   if (access.base_dir.empty()) return true;
-  return std::string_view(path).starts_with(access.base_dir);
+  // tinygltf joins with a '/' unless the folder ends in one: "/a/b" must not admit "/a/bc/x".
+  const std::string& base = access.base_dir;
+  if (!std::string_view(path).starts_with(base)) return false;
+  return base.back() == '/' || (path.size() > base.size() && path[base.size()] == '/');
 }
 
 bool file_exists(const std::string& path, void* user_data) {
