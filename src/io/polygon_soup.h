@@ -35,7 +35,9 @@ struct PolygonSoup {
   std::vector<std::uint32_t> face_offsets{0};
 
   // Optional texture coordinates, per face corner: corner c uses uvs[corner_uv[c]].
-  // Empty when the input has none.
+  // Empty when the input has none. OBJ's convention: v runs up the image (the glTF reader
+  // stores 1 - v, and the glTF writer flips it back). Corners of one vertex that use the same
+  // entry are joined in UV space; different entries make a seam.
   std::vector<Vec2d> uvs;
   std::vector<std::uint32_t> corner_uv;
 

@@ -10,7 +10,9 @@ namespace fdtess {
 // A run of consecutive samples of one lattice row of one face of the quad mesh: lattice points
 // (first .. first+count-1, row). A face's lattice has (size+1)^2 points, i along the face's
 // edge from corner 0 to corner 1, j from corner 0 to corner 3. Samples on the face's border are
-// included; which face writes a shared sample is the writer's choice.
+// included; which face writes a shared sample is the writer's choice. With texture
+// coordinates, a sample on a UV seam has one value per side: faces then share samples as
+// Tessellator::welding_mesh() says, and the sides of a seam carry identical positions.
 struct SampleSpan {
   std::uint32_t face = 0;
   int row = 0;
@@ -18,6 +20,7 @@ struct SampleSpan {
   int count = 0;
   const Vec3r* positions = nullptr;
   const Vec3r* normals = nullptr;  // unit; null when normals were not requested
+  const Vec2r* uvs = nullptr;      // texture coordinates; null when the run has none
 };
 
 class SampleSink {

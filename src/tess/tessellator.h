@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "subd/quad_mesh.h"
+#include "subd/uv_mode.h"
 #include "tess/sample_sink.h"
 
 namespace fdtess {
@@ -23,6 +24,8 @@ struct TessellationOptions {
   bool creases = true;
   // How semi-sharp creases decay; unset: the mesh's `t creasemethod` tag, else uniform.
   std::optional<CreaseMethod> crease_method = std::nullopt;
+  // How texture coordinates are subdivided (uv_mode.h); ignored when the mesh has none.
+  UvMode uv = UvMode::kBoundaries;
 };
 
 class Tessellator {
@@ -34,6 +37,12 @@ class Tessellator {
   // Quads per side of each face of quad_mesh().
   int lattice_size() const { return 1 << face_depth_; }
   std::size_t faces() const { return quads_.mesh.num_faces(); }
+  // Whether samples carry texture coordinates (SampleSpan::uvs).
+  bool has_uvs() const { return has_uvs_; }
+  // The topology by which faces share samples in the output: quad_mesh() cut open along the
+  // UV seams when there are texture coordinates (a seam sample is written once per side),
+  // else quad_mesh() itself. Same faces, same corner order as quad_mesh().
+  const QuadMesh& welding_mesh() const { return has_uvs_ ? uv_quads_ : quads_; }
   int threads() const { return options_.threads; }
 
   // Tessellates faces [first, last) of the quad mesh into `sink`, in face order, on
@@ -50,6 +59,8 @@ class Tessellator {
  private:
   friend class TessellationWorker;
   QuadMesh quads_;
+  QuadMesh uv_quads_;
+  bool has_uvs_ = false;
   TessellationOptions options_;
   int face_depth_;
   int max_valence_ = 4;

@@ -23,6 +23,11 @@ struct Vec3 {
 
 using Vec3r = Vec3<double>;
 
+// A texture coordinate (u, v).
+struct Vec2r {
+  double x{}, y{};
+};
+
 inline Vec3r cross(const Vec3r& a, const Vec3r& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
