@@ -55,6 +55,8 @@ inline int corner_of(int i, int j, int n) {
 
 struct CollectedSample {
   Vec3r position, normal;
+  Vec2r uv;
+  bool has_uv = false;
 };
 
 // Keeps every sample, keyed by (face, i, j), and checks the sink contract on the way.
@@ -80,7 +82,8 @@ class CollectingSink : public SampleSink {
     next_i_ = s.first + s.count;
     next_row_ = s.row;
     for (int k = 0; k < s.count; ++k) {
-      CollectedSample c{s.positions[k], s.normals ? s.normals[k] : Vec3r{}};
+      CollectedSample c{s.positions[k], s.normals ? s.normals[k] : Vec3r{}, s.uvs ? s.uvs[k] : Vec2r{},
+                        s.uvs != nullptr};
       samples_[{s.face, s.first + k, s.row}] = c;
     }
   }

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "subd/quad_mesh.h"
+#include "tess/sample_sink.h"  // edge_point
 
 namespace fdtess {
 
@@ -116,15 +117,5 @@ class LatticeNumbering {
 std::vector<FaceRange> split_faces(
     const QuadMesh& quads, int size,
     const std::function<bool(std::uint64_t vertices, std::uint64_t triangles)>& fits);
-
-// The lattice position of parameter t (0..n) along edge k of a face, in that face's frame.
-inline void edge_point(int k, int t, int n, int& i, int& j) {
-  switch (k) {
-    case 0: i = t, j = 0; break;
-    case 1: i = n, j = t; break;
-    case 2: i = n - t, j = n; break;
-    default: i = 0, j = n - t; break;
-  }
-}
 
 }  // namespace fdtess

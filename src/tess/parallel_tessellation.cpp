@@ -25,6 +25,7 @@ class RecordingSink : public ChunkSink {
     events_.clear();
     positions_.clear();
     normals_.clear();
+    uvs_.clear();
     positions_.reserve(samples_);
     normals_.reserve(samples_);
   }
@@ -33,7 +34,9 @@ class RecordingSink : public ChunkSink {
     events_.push_back({Kind::kSpan, s.face, s.row, s.first, s.count, positions_.size()});
     positions_.insert(positions_.end(), s.positions, s.positions + s.count);
     if (s.normals) normals_.insert(normals_.end(), s.normals, s.normals + s.count);
+    if (s.uvs) uvs_.insert(uvs_.end(), s.uvs, s.uvs + s.count);
     has_normals_ = s.normals != nullptr;
+    has_uvs_ = s.uvs != nullptr;
   }
   void end_face(std::uint32_t face) override { events_.push_back({Kind::kEnd, face, 0, 0, 0, 0}); }
 
@@ -44,7 +47,8 @@ class RecordingSink : public ChunkSink {
         case Kind::kEnd: sink.end_face(e.face); break;
         case Kind::kSpan:
           sink.samples({e.face, e.a, e.b, e.count, positions_.data() + e.offset,
-                        has_normals_ ? normals_.data() + e.offset : nullptr});
+                        has_normals_ ? normals_.data() + e.offset : nullptr,
+                        has_uvs_ ? uvs_.data() + e.offset : nullptr});
           break;
       }
     }
@@ -61,7 +65,8 @@ class RecordingSink : public ChunkSink {
   std::size_t samples_;
   std::vector<Event> events_;
   std::vector<Vec3r> positions_, normals_;
-  bool has_normals_ = false;
+  std::vector<Vec2r> uvs_;
+  bool has_normals_ = false, has_uvs_ = false;
 };
 
 struct Chunk {

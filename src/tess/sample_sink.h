@@ -23,6 +23,17 @@ struct SampleSpan {
   const Vec2r* uvs = nullptr;      // texture coordinates; null when the run has none
 };
 
+// The lattice position of parameter t (0..n) along edge k of a face, in that face's frame:
+// edge k runs from corner k to corner k+1.
+inline void edge_point(int k, int t, int n, int& i, int& j) {
+  switch (k) {
+    case 0: i = t, j = 0; break;
+    case 1: i = n, j = t; break;
+    case 2: i = n - t, j = n; break;
+    default: i = 0, j = n - t; break;
+  }
+}
+
 class SampleSink {
  public:
   virtual ~SampleSink() = default;

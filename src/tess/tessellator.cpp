@@ -6,6 +6,7 @@
 
 #include "tess/face_emitter.h"
 #include "tess/gather.h"
+#include "mesh/uv_mesh.h"
 #include "tess/parallel_tessellation.h"
 #include "util/error.h"
 
@@ -16,10 +17,179 @@ namespace {
 // tessellator's memory does not grow with the row length 2^depth + 1.
 constexpr int kSpanCapacity = 256;
 
+// Texture coordinates of one face's lattice rows, for the span buffer: interpolated from the
+// face's corners (linear mode), or tessellated from the UV mesh a band of rows at a time, so
+// that memory stays O(row length) at any depth.
+class UvRows {
+ public:
+  UvRows(const Tessellator* uv_tessellator, const std::vector<std::array<Vec2r, 4>>* linear, int size)
+      : linear_(linear), n_(size) {
+    if (uv_tessellator) {
+      worker_ = std::make_unique<TessellationWorker>(*uv_tessellator);
+      band_rows_ = std::max(1, kBandSamples / (size + 1));
+      rows_.resize(static_cast<std::size_t>(band_rows_) * (size + 1));
+    }
+  }
+
+  void begin(std::uint32_t face) {
+    face_ = face;
+    band_begin_ = band_end_ = -1;
+  }
+
+  Vec2r at(int i, int j) {
+    if (!worker_) {
+      const auto& c = (*linear_)[face_];
+      const double s = double(i) / n_, t = double(j) / n_;
+      const double w0 = (1 - s) * (1 - t), w1 = s * (1 - t), w2 = s * t, w3 = (1 - s) * t;
+      return {w0 * c[0].x + w1 * c[1].x + w2 * c[2].x + w3 * c[3].x,
+              w0 * c[0].y + w1 * c[1].y + w2 * c[2].y + w3 * c[3].y};
+    }
+    if (j < band_begin_ || j >= band_end_) fill(j);
+    return rows_[static_cast<std::size_t>(j - band_begin_) * (n_ + 1) + i];
+  }
+
+ private:
+  static constexpr int kBandSamples = 1 << 15;
+
+  struct Collector : SampleSink {
+    UvRows* rows;
+    void samples(const SampleSpan& s) override {
+      Vec2r* out = rows->rows_.data() + static_cast<std::size_t>(s.row - rows->band_begin_) * (rows->n_ + 1) + s.first;
+      for (int k = 0; k < s.count; ++k) out[k] = {s.positions[k].x, s.positions[k].y};
+    }
+  };
+
+  void fill(int j) {
+    band_begin_ = j;
+    band_end_ = std::min(j + band_rows_, n_ + 1);
+    Collector c;
+    c.rows = this;
+    worker_->run_rows(c, face_, band_begin_, band_end_);
+  }
+
+  const std::vector<std::array<Vec2r, 4>>* linear_;
+  int n_;
+  std::unique_ptr<TessellationWorker> worker_;
+  int band_rows_ = 1;
+  std::vector<Vec2r> rows_;
+  std::uint32_t face_ = 0;
+  int band_begin_ = -1, band_end_ = -1;
+};
+
+// The values a face takes across UV seams (seam_sources.h) for the rows it is emitting:
+// per borrowed corner one sample, per borrowed edge one per lattice step.
+class BorrowedValues {
+ public:
+  explicit BorrowedValues(int size) : n_(size) {
+    for (auto& e : edge_) e.resize(static_cast<std::size_t>(size) + 1);
+  }
+
+  // Fetches what face `g`'s rows [row_begin, row_end) need, tessellating the owners' rows.
+  void fetch(const FaceBorrows* b, int row_begin, int row_end, TessellationWorker& owners) {
+    borrows_ = b;
+    if (!b) return;
+    for (int e = 0; e < 8; ++e) {
+      if (!(b->elements & (1u << e))) continue;
+      int lo = n_ + 1, hi = -1;  // rows of the owner that hold what this band needs
+      for (int t = 0; t <= n_; ++t) {
+        int i, j;
+        if (!our_point(e, t, i, j) || j < row_begin || j >= row_end) continue;
+        int oi, oj;
+        owner_point(b->from[e].element, t, oi, oj);
+        lo = std::min(lo, oj);
+        hi = std::max(hi, oj);
+      }
+      if (hi < lo) continue;
+      Collector c{this, e, b->from[e].element};
+      owners.run_rows(c, b->from[e].owner, lo, hi + 1);
+    }
+  }
+
+  // Replaces (p, n) by the borrowed value where (i, j) is a borrowed sample.
+  void apply(int i, int j, Vec3r& p, Vec3r& n) const {
+    if (!borrows_ || (i != 0 && i != n_ && j != 0 && j != n_)) return;
+    int e, t;
+    element_of(i, j, e, t);
+    if (!(borrows_->elements & (1u << e))) return;
+    const Value& v = e < 4 ? corner_[e] : edge_[e - 4][static_cast<std::size_t>(t)];
+    p = v.position;
+    n = v.normal;
+  }
+
+ private:
+  struct Value {
+    Vec3r position, normal;
+  };
+
+  // Our element e's point at step t (corners: t = 0 only). False past its ends.
+  bool our_point(int e, int t, int& i, int& j) const {
+    if (e < 4) {
+      if (t != 0) return false;
+      i = (e == 1 || e == 2) ? n_ : 0;
+      j = (e >= 2) ? n_ : 0;
+      return true;
+    }
+    if (t == 0 || t == n_) return false;
+    edge_point(e - 4, t, n_, i, j);
+    return true;
+  }
+  // The owner's lattice point for our step t: the same corner, or the same edge run the other
+  // way (the two faces of an edge of an oriented mesh run it in opposite directions).
+  void owner_point(int owner_element, int t, int& i, int& j) const {
+    if (owner_element < 4) {
+      i = (owner_element == 1 || owner_element == 2) ? n_ : 0;
+      j = (owner_element >= 2) ? n_ : 0;
+      return;
+    }
+    edge_point(owner_element - 4, n_ - t, n_, i, j);
+  }
+  // Which of our border elements (i, j) is on, and its step along it.
+  void element_of(int i, int j, int& e, int& t) const {
+    t = 0;
+    if ((i == 0 || i == n_) && (j == 0 || j == n_)) {
+      e = j == 0 ? (i == 0 ? 0 : 1) : (i == n_ ? 2 : 3);
+      return;
+    }
+    if (j == 0) e = 4, t = i;
+    else if (i == n_) e = 5, t = j;
+    else if (j == n_) e = 6, t = n_ - i;
+    else e = 7, t = n_ - j;
+  }
+
+  struct Collector : SampleSink {
+    Collector(BorrowedValues* v, int e, int oe) : values(v), ours(e), theirs(oe) {}
+    BorrowedValues* values;
+    int ours, theirs;
+    void samples(const SampleSpan& s) override {
+      const int n = values->n_;
+      for (int k = 0; k < s.count; ++k) {
+        const int i = s.first + k, j = s.row;
+        Value v{s.positions[k], s.normals ? s.normals[k] : Vec3r{}};
+        if (theirs < 4) {
+          int oi, oj;
+          values->owner_point(theirs, 0, oi, oj);
+          if (i == oi && j == oj) values->corner_[ours] = v;
+          continue;
+        }
+        int e, t;
+        if ((i != 0 && i != n && j != 0 && j != n)) continue;
+        values->element_of(i, j, e, t);
+        if (e == theirs && t > 0 && t < n) values->edge_[ours - 4][static_cast<std::size_t>(n - t)] = v;
+      }
+    }
+  };
+
+  int n_;
+  const FaceBorrows* borrows_ = nullptr;
+  Value corner_[4];
+  std::vector<Value> edge_[4];
+};
+
 // Collects the emitter's samples into fixed-size spans for the sink.
 class SpanBuffer {
  public:
-  SpanBuffer(SampleSink& sink, bool normals) : sink_(sink), normals_(normals) {}
+  SpanBuffer(SampleSink& sink, bool normals, UvRows* uvs, const BorrowedValues* borrowed)
+      : sink_(sink), normals_(normals), uvs_(uvs), borrowed_(borrowed) {}
 
   void begin(std::uint32_t face) { face_ = face; }
   void sample(int i, int j, const Vec3r& p, const Vec3r& du, const Vec3r& dv) {
@@ -29,29 +199,64 @@ class SpanBuffer {
   void end_row(int) { flush(); }
 
  private:
-  void push(int i, int j, const Vec3r& p, const Vec3r& n) {
+  void push(int i, int j, Vec3r p, Vec3r n) {
     if (count_ == kSpanCapacity) flush();
     if (count_ == 0) {
       first_ = i;
       row_ = j;
     }
+    if (borrowed_) borrowed_->apply(i, j, p, n);
     positions_[count_] = p;
     normals_buf_[count_] = n;
+    if (uvs_) uvs_buf_[count_] = uvs_->at(i, j);
     ++count_;
   }
   void flush() {
     if (count_ == 0) return;
-    sink_.samples({face_, row_, first_, count_, positions_, normals_ ? normals_buf_ : nullptr});
+    sink_.samples({face_, row_, first_, count_, positions_, normals_ ? normals_buf_ : nullptr,
+                   uvs_ ? uvs_buf_ : nullptr});
     count_ = 0;
   }
 
   SampleSink& sink_;
   bool normals_;
+  UvRows* uvs_;
+  const BorrowedValues* borrowed_;
   std::uint32_t face_ = 0;
   int row_ = 0, first_ = 0, count_ = 0;
   Vec3r positions_[kSpanCapacity];
   Vec3r normals_buf_[kSpanCapacity];
+  Vec2r uvs_buf_[kSpanCapacity];
 };
+
+// Per face of the quad mesh, its four corner UVs under bilinear subdivision: the control
+// face's own corners, or for a child of the first step its corner's UV, the midpoints of the
+// two edges at it and the face's centroid (OpenSubdiv's FVAR_LINEAR_ALL).
+std::vector<std::array<Vec2r, 4>> linear_corner_uvs(const PolygonSoup& soup, const QuadMesh& quads) {
+  std::vector<std::array<Vec2r, 4>> out(quads.base_face.size());
+  auto uv = [&](std::size_t corner) {
+    const Vec2d& t = soup.uvs[soup.corner_uv[corner]];
+    return Vec2r{t[0], t[1]};
+  };
+  auto mid = [](const Vec2r& a, const Vec2r& b) { return Vec2r{0.5 * (a.x + b.x), 0.5 * (a.y + b.y)}; };
+  for (std::size_t f = 0; f < out.size(); ++f) {
+    const std::size_t b = quads.base_face[f], base = soup.face_offsets[b], n = soup.face_size(b);
+    if (!quads.refined) {
+      for (std::size_t k = 0; k < 4; ++k) out[f][k] = uv(base + k);
+      continue;
+    }
+    const std::size_t k = quads.sub_face[f];
+    Vec2r centre{};
+    for (std::size_t c = 0; c < n; ++c) {
+      centre.x += uv(base + c).x;
+      centre.y += uv(base + c).y;
+    }
+    centre = {centre.x / double(n), centre.y / double(n)};
+    const Vec2r here = uv(base + k);
+    out[f] = {here, mid(here, uv(base + (k + 1) % n)), centre, mid(uv(base + (k + n - 1) % n), here)};
+  }
+  return out;
+}
 
 // "line 12" (or "mesh 0 primitive 1") for face f of the control mesh, else "face f".
 std::string face_place(const PolygonSoup& soup, std::size_t f) {
@@ -105,6 +310,32 @@ Tessellator::Tessellator(const ControlMesh& control, const TessellationOptions& 
   if (max_valence_ > kMaxValence)
     throw InputError(control.soup.source, "", "a vertex has " + std::to_string(max_valence_) +
                      " edges; at most " + std::to_string(kMaxValence) + " are supported");
+  if (options.uv != UvMode::kNone && !control.soup.corner_uv.empty()) set_up_uvs(control);
+}
+
+void Tessellator::set_up_uvs(const ControlMesh& control) {
+  UvMesh uv = build_uv_mesh(control, options_.uv, options_.boundary, options_.creases);
+  uv_seam_edges_ = uv.seam_edges;
+  if (options_.uv == UvMode::kLinear) {
+    uv_quads_ = make_quad_mesh(uv.control, uv.boundary);
+    linear_uvs_ = linear_corner_uvs(control.soup, quads_);
+  } else {
+    TessellationOptions o;
+    o.depth = options_.depth;
+    o.boundary = uv.boundary;
+    o.normals = false;
+    o.creases = true;
+    o.crease_method = crease_method_;
+    o.uv = UvMode::kNone;
+    uv_tessellator_ = std::make_unique<Tessellator>(uv.control, o);
+  }
+  has_uvs_ = true;
+  seams_ = SeamSources(quads_, welding_mesh());
+}
+
+const QuadMesh& Tessellator::welding_mesh() const {
+  if (!has_uvs_) return quads_;
+  return uv_tessellator_ ? uv_tessellator_->quads_ : uv_quads_;
 }
 
 struct TessellationWorker::State {
@@ -112,6 +343,10 @@ struct TessellationWorker::State {
       : gatherer(quads), planner(o.boundary, t.crease_method_, max_valence), emitter(o.normals), normals(o.normals) {
     neighbourhood.reserve(neighbourhood_quads(max_valence), neighbourhood_points(max_valence));
   }
+  // Texture coordinates and seam values, for a tessellator that has UVs.
+  std::unique_ptr<UvRows> uvs;
+  std::unique_ptr<BorrowedValues> borrowed;
+  std::unique_ptr<TessellationWorker> owners;
   LocalMesh neighbourhood;
   NeighbourhoodGatherer gatherer;
   FacePlanner planner;
@@ -122,9 +357,17 @@ struct TessellationWorker::State {
   std::size_t planned_face = SIZE_MAX;
 };
 
-TessellationWorker::TessellationWorker(const Tessellator& tessellator)
+TessellationWorker::TessellationWorker(const Tessellator& tessellator) : TessellationWorker(tessellator, false) {}
+
+TessellationWorker::TessellationWorker(const Tessellator& tessellator, bool own_values_only)
     : tess_(tessellator),
-      state_(std::make_unique<State>(tessellator, tessellator.options_, tessellator.max_valence_, tessellator.quads_)) {}
+      state_(std::make_unique<State>(tessellator, tessellator.options_, tessellator.max_valence_, tessellator.quads_)) {
+  if (own_values_only || !tessellator.has_uvs_) return;
+  const int n = tessellator.lattice_size();
+  state_->uvs = std::make_unique<UvRows>(tessellator.uv_tessellator_.get(), &tessellator.linear_uvs_, n);
+  state_->borrowed = std::make_unique<BorrowedValues>(n);
+  state_->owners = std::make_unique<TessellationWorker>(tessellator, true);
+}
 
 TessellationWorker::~TessellationWorker() = default;
 
@@ -149,7 +392,11 @@ void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin
   }
   const auto id = static_cast<std::uint32_t>(f);
   if (row_begin == 0) sink.begin_face(id, st.plan.size);
-  SpanBuffer buffer(sink, st.normals);
+  if (st.uvs) {
+    st.uvs->begin(id);
+    st.borrowed->fetch(tess_.seams_.of(id), row_begin, row_end, *st.owners);
+  }
+  SpanBuffer buffer(sink, st.normals, st.uvs.get(), st.borrowed.get());
   buffer.begin(id);
   st.emitter.emit(st.plan, buffer, row_begin, row_end);
   if (row_end == st.plan.size + 1) sink.end_face(id);

@@ -3,13 +3,16 @@
 // lattice of 2^depth x 2^depth quads per face, by forward differencing of regular patches and
 // local splitting of irregular ones (docs/ALGORITHM.md), streaming samples to a SampleSink.
 // Memory: the quad mesh (O(input)) plus O(max valence) per run; nothing grows with the depth.
+#include <array>
 #include <cstddef>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "subd/quad_mesh.h"
 #include "subd/uv_mode.h"
 #include "tess/sample_sink.h"
+#include "tess/seam_sources.h"
 
 namespace fdtess {
 
@@ -42,7 +45,9 @@ class Tessellator {
   // The topology by which faces share samples in the output: quad_mesh() cut open along the
   // UV seams when there are texture coordinates (a seam sample is written once per side),
   // else quad_mesh() itself. Same faces, same corner order as quad_mesh().
-  const QuadMesh& welding_mesh() const { return has_uvs_ ? uv_quads_ : quads_; }
+  const QuadMesh& welding_mesh() const;
+  // Edges of the control mesh with different texture coordinates on their two sides.
+  std::size_t uv_seam_edges() const { return uv_seam_edges_; }
   int threads() const { return options_.threads; }
 
   // Tessellates faces [first, last) of the quad mesh into `sink`, in face order, on
@@ -58,10 +63,18 @@ class Tessellator {
 
  private:
   friend class TessellationWorker;
+  void set_up_uvs(const ControlMesh& control);
   QuadMesh quads_;
-  QuadMesh uv_quads_;
-  bool has_uvs_ = false;
   TessellationOptions options_;
+  // Texture coordinates: smooth modes tessellate the UV mesh (uv_mesh.h) with a tessellator of
+  // its own; the linear mode interpolates each face's four corner UVs (uv_quads_ is then the
+  // welding topology only).
+  bool has_uvs_ = false;
+  std::size_t uv_seam_edges_ = 0;
+  std::unique_ptr<Tessellator> uv_tessellator_;
+  QuadMesh uv_quads_;
+  std::vector<std::array<Vec2r, 4>> linear_uvs_;
+  SeamSources seams_;
   int face_depth_;
   int max_valence_ = 4;
   CreaseMethod crease_method_ = CreaseMethod::kUniform;
@@ -72,6 +85,9 @@ class Tessellator {
 class TessellationWorker {
  public:
   explicit TessellationWorker(const Tessellator& tessellator);
+  // `own_values_only`: positions and normals as this face computes them, without texture
+  // coordinates or values taken across seams (what a seam's owner face gives).
+  TessellationWorker(const Tessellator& tessellator, bool own_values_only);
   ~TessellationWorker();
   TessellationWorker(const TessellationWorker&) = delete;
   TessellationWorker& operator=(const TessellationWorker&) = delete;
