@@ -45,12 +45,55 @@ struct Point {
   }
 };
 
+// A texture coordinate for Far's face-varying interpolation.
+struct Uv {
+  Vec2d uv;
+  void Clear() { uv = {0, 0}; }
+  void AddWithWeight(const Uv& src, double w) {
+    uv[0] += w * src.uv[0];
+    uv[1] += w * src.uv[1];
+  }
+};
+
+// LimitFaceVarying's destination. Its crease rule for a value off the vertex's topology (a UV
+// boundary inside the mesh) weighs with float constants, 1.0f/6.0f and 2.0f/3.0f, even in
+// PrimvarRefinerReal<double>: they sum to 1 + 3e-8, shifting a UV of 1 by 3e-8. They are put
+// back to the exact weights here. Sdc's own masks are computed in double and never equal those
+// float values.
+struct UvLimit {
+  Vec2d uv;
+  void Clear() { uv = {0, 0}; }
+  void AddWithWeight(const Uv& src, double w) {
+    if (w == static_cast<double>(1.0f / 6.0f)) w = 1.0 / 6.0;
+    if (w == static_cast<double>(2.0f / 3.0f)) w = 2.0 / 3.0;
+    uv[0] += w * src.uv[0];
+    uv[1] += w * src.uv[1];
+  }
+};
+
 // Lattice coordinates of the corners of a face's (u, v) frame, in corner order.
 constexpr int kCornerU[4] = {0, 1, 1, 0};
 constexpr int kCornerV[4] = {0, 0, 1, 1};
 
 void check(bool ok, const char* what) {
   if (!ok) throw std::logic_error(std::string("OsdReference: ") + what);
+}
+
+bool uses_uvs(const PolygonSoup& soup, const OsdReference::Options& options) {
+  return options.uv != UvMode::kNone && !soup.uvs.empty();
+}
+
+Sdc::Options::FVarLinearInterpolation fvar_interpolation(UvMode mode) {
+  switch (mode) {
+    case UvMode::kNone:
+    case UvMode::kLinear: return Sdc::Options::FVAR_LINEAR_ALL;
+    case UvMode::kBoundaries: return Sdc::Options::FVAR_LINEAR_BOUNDARIES;
+    case UvMode::kCornersOnly: return Sdc::Options::FVAR_LINEAR_CORNERS_ONLY;
+    case UvMode::kCornersPlus1: return Sdc::Options::FVAR_LINEAR_CORNERS_PLUS1;
+    case UvMode::kCornersPlus2: return Sdc::Options::FVAR_LINEAR_CORNERS_PLUS2;
+    case UvMode::kSmooth: return Sdc::Options::FVAR_LINEAR_NONE;
+  }
+  return Sdc::Options::FVAR_LINEAR_ALL;
 }
 
 std::unique_ptr<Far::TopologyRefiner> make_refiner(const PolygonSoup& soup,
@@ -89,6 +132,18 @@ std::unique_ptr<Far::TopologyRefiner> make_refiner(const PolygonSoup& soup,
     desc.cornerVertexIndices = corner_vertices.data();
     desc.cornerWeights = corner_weights.data();
     if (soup.crease_method == "chaikin") sdc.SetCreasingMethod(Sdc::Options::CREASE_CHAIKIN);
+  }
+
+  // Channel 0: the texture coordinates, one value index per face corner.
+  std::vector<Index> uv_indices;
+  Far::TopologyDescriptor::FVarChannel uv_channel;
+  if (uses_uvs(soup, options)) {
+    uv_indices.assign(soup.corner_uv.begin(), soup.corner_uv.end());
+    uv_channel.numValues = static_cast<int>(soup.uvs.size());
+    uv_channel.valueIndices = uv_indices.data();
+    desc.numFVarChannels = 1;
+    desc.fvarChannels = &uv_channel;
+    sdc.SetFVarLinearInterpolation(fvar_interpolation(options.uv));
   }
 
   using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
@@ -254,13 +309,35 @@ LastLevelLimit limit_of_last_level(const Far::TopologyRefiner& refiner, const Po
   return limit;
 }
 
-// Writes the level-r vertex of every lattice point of one (sub-)face by descending the
-// refinement hierarchy: a quad at level l covering size x size lattice cells is split into
-// its four child faces, each covering one quadrant, until a face covers one cell.
+// Limit texture coordinates of the face-varying values of the refiner's last level.
+std::vector<Vec2d> limit_uv_of_last_level(const Far::TopologyRefiner& refiner,
+                                          const PolygonSoup& soup) {
+  std::vector<Uv> src(soup.uvs.size());
+  for (std::size_t v = 0; v < src.size(); ++v) src[v].uv = soup.uvs[v];
+  Far::PrimvarRefinerReal<double> primvar(refiner);
+  for (int level = 1; level <= refiner.GetMaxLevel(); ++level) {
+    std::vector<Uv> dst(refiner.GetLevel(level).GetNumFVarValues());
+    Uv* out = dst.data();
+    primvar.InterpolateFaceVarying(level, src.data(), out);
+    src.swap(dst);
+  }
+  std::vector<UvLimit> limit(src.size());
+  UvLimit* out = limit.data();
+  primvar.LimitFaceVarying(src.data(), out);
+  std::vector<Vec2d> uv(limit.size());
+  for (std::size_t v = 0; v < uv.size(); ++v) uv[v] = limit[v].uv;
+  return uv;
+}
+
+// Writes the level-r vertex (and face-varying value, if `out_uv` is given) of every lattice
+// point of one (sub-)face by descending the refinement hierarchy: a quad at level l covering
+// size x size lattice cells is split into its four child faces, each covering one quadrant,
+// until a face covers one cell.
 class LatticeFiller {
  public:
-  LatticeFiller(const Far::TopologyRefiner& refiner, std::int32_t* out, int stride)
-      : refiner_(refiner), out_(out), stride_(stride) {}
+  LatticeFiller(const Far::TopologyRefiner& refiner, std::int32_t* out, std::int32_t* out_uv,
+                int stride)
+      : refiner_(refiner), out_(out), out_uv_(out_uv), stride_(stride) {}
 
   // `corner[q]` is the position, in face `face`'s vertex list at `level`, of the vertex at
   // corner q of our (u, v) frame. The face covers lattice cells [i0, i0+size) x [j0, j0+size).
@@ -274,6 +351,12 @@ class LatticeFiller {
         std::int32_t& slot = out_[(j0 + kCornerV[q]) * stride_ + i0 + kCornerU[q]];
         check(slot < 0 || slot == fv[corner[q]], "lattice point reached as two vertices");
         slot = fv[corner[q]];
+        if (!out_uv_) continue;
+        // Inside one (sub-)face the UVs are continuous: one value per lattice point.
+        const Index value = parent.GetFaceFVarValues(face)[corner[q]];
+        std::int32_t& uv_slot = out_uv_[(j0 + kCornerV[q]) * stride_ + i0 + kCornerU[q]];
+        check(uv_slot < 0 || uv_slot == value, "lattice point reached as two UV values");
+        uv_slot = value;
       }
       return;
     }
@@ -325,6 +408,7 @@ class LatticeFiller {
 
   const Far::TopologyRefiner& refiner_;
   std::int32_t* out_;
+  std::int32_t* out_uv_;  // null without texture coordinates
   int stride_;
 };
 
@@ -337,6 +421,13 @@ OsdReference::OsdReference(const PolygonSoup& soup, const Options& options) {
     throw std::invalid_argument("OsdReference: empty mesh");
   for (std::uint32_t v : soup.face_vertices)
     if (v >= soup.positions.size()) throw std::invalid_argument("OsdReference: bad vertex index");
+  const bool with_uvs = uses_uvs(soup, options);
+  if (with_uvs) {
+    if (soup.corner_uv.size() != soup.face_vertices.size())
+      throw std::invalid_argument("OsdReference: corner_uv does not have one entry per corner");
+    for (std::uint32_t t : soup.corner_uv)
+      if (t >= soup.uvs.size()) throw std::invalid_argument("OsdReference: bad uv index");
+  }
 
   bbox_ = {soup.positions[0], soup.positions[0]};
   for (const Vec3d& p : soup.positions)
@@ -360,15 +451,22 @@ OsdReference::OsdReference(const PolygonSoup& soup, const Options& options) {
 
   std::unique_ptr<Far::TopologyRefiner> refiner = make_refiner(soup, options);
   level_vertices_ = refiner->GetLevel(depth_).GetNumVertices();
+  level_uv_values_ = with_uvs ? refiner->GetLevel(depth_).GetNumFVarValues() : 0;
 
   const int stride = n_ + 1;
   const std::size_t block_size = static_cast<std::size_t>(stride) * stride;
   vertex_.assign(block_size * block_offset_.back(), -1);
+  if (with_uvs) uv_value_.assign(vertex_.size(), -1);
+  auto filler = [&](int block) {
+    const std::size_t offset = block_size * static_cast<std::size_t>(block);
+    return LatticeFiller(*refiner, vertex_.data() + offset,
+                         with_uvs ? uv_value_.data() + offset : nullptr, stride);
+  };
   const Far::TopologyLevel& base = refiner->GetLevel(0);
   for (int f = 0; f < faces(); ++f) {
     if (all_quads_) {
       const int corner[4] = {0, 1, 2, 3};
-      LatticeFiller(*refiner, vertex_.data() + block_size * f, stride).fill(0, f, corner, 0, 0, n_);
+      filler(f).fill(0, f, corner, 0, 0, n_);
       continue;
     }
     Far::ConstIndexArray fv = base.GetFaceVertices(f);
@@ -379,8 +477,7 @@ OsdReference::OsdReference(const PolygonSoup& soup, const Options& options) {
       const Index want[4] = {base.GetVertexChildVertex(fv[k]), base.GetEdgeChildVertex(fe[k]),
                              base.GetFaceChildVertex(f),
                              base.GetEdgeChildVertex(fe[(k + size - 1) % size])};
-      LatticeFiller sub_filler(*refiner, vertex_.data() + block_size * (block_offset_[f] + k),
-                               stride);
+      LatticeFiller sub_filler = filler(block_offset_[f] + k);
       int sub[4];
       sub_filler.locate(1, children[k], want, sub);
       sub_filler.fill(1, children[k], sub, 0, 0, n_);
@@ -388,11 +485,16 @@ OsdReference::OsdReference(const PolygonSoup& soup, const Options& options) {
   }
 
   const LastLevelLimit limit = limit_of_last_level(*refiner, soup);
+  const std::vector<Vec2d> limit_uv =
+      with_uvs ? limit_uv_of_last_level(*refiner, soup) : std::vector<Vec2d>();
   refiner.reset();  // the hierarchy is most of the memory: drop it before the samples exist
   samples_.resize(vertex_.size());
   for (std::size_t s = 0; s < vertex_.size(); ++s) {
     check(vertex_[s] >= 0, "lattice point left unfilled");
     samples_[s] = {limit.position[vertex_[s]].p, limit.normal[vertex_[s]].p, limit.sharp[vertex_[s]] != 0};
+    if (!with_uvs) continue;
+    check(uv_value_[s] >= 0, "lattice point left without a UV value");
+    samples_[s].uv = limit_uv[uv_value_[s]];
   }
 }
 

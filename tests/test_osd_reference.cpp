@@ -1,5 +1,6 @@
 // Self-tests of the OpenSubdiv reference: the Far orderings it relies on, the lattice
-// labelling, and the limit positions and normals against closed-form values.
+// labelling, the limit positions and normals against closed-form values, and the texture
+// coordinates (face-varying values) per (sub-)face.
 #include <gtest/gtest.h>
 #include <opensubdiv/far/primvarRefiner.h>
 #include <opensubdiv/far/topologyDescriptor.h>
@@ -17,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "io/obj_reader.h"
 #include "osd_reference.h"
 
 namespace fdtess::testing {
@@ -680,6 +682,278 @@ TEST(OsdReference, OpenSubdivShapesAreConsistent) {
       expect_coarse_inside_fine(soup, mode);
     }
   }
+}
+
+// ---- texture coordinates ----
+
+Vec2d operator+(const Vec2d& a, const Vec2d& b) { return {a[0] + b[0], a[1] + b[1]}; }
+Vec2d operator*(double s, const Vec2d& a) { return {s * a[0], s * a[1]}; }
+double distance(const Vec2d& a, const Vec2d& b) { return std::hypot(a[0] - b[0], a[1] - b[1]); }
+
+// No seams: every corner of a vertex uses one value, the (x, y) of its position.
+PolygonSoup with_vertex_uvs(PolygonSoup soup) {
+  for (const Vec3d& p : soup.positions) soup.uvs.push_back({p[0], p[1]});
+  soup.corner_uv = soup.face_vertices;
+  return soup;
+}
+
+// A UV island per face: every corner has a value of its own, scattered so that no two
+// faces agree along an edge.
+PolygonSoup with_face_uvs(PolygonSoup soup) {
+  for (std::size_t c = 0; c < soup.face_vertices.size(); ++c) {
+    soup.corner_uv.push_back(static_cast<std::uint32_t>(c));
+    soup.uvs.push_back({0.5 + 0.4 * std::sin(1.3 * c), 0.5 + 0.4 * std::cos(2.1 * c + 0.5)});
+  }
+  return soup;
+}
+
+PolygonSoup read_osd_shape(const std::string& name) {
+  return read_obj_file(std::string(FDTESS_SOURCE_DIR) + "/tests/data/osd/" + name + ".obj");
+}
+
+OsdReference::Options uv_options(int depth, BoundaryMode boundary, UvMode uv,
+                                 bool with_creases = false) {
+  OsdReference::Options options{depth, boundary, with_creases};
+  options.uv = uv;
+  return options;
+}
+
+constexpr UvMode kUvModes[] = {UvMode::kLinear,       UvMode::kBoundaries,   UvMode::kCornersOnly,
+                               UvMode::kCornersPlus1, UvMode::kCornersPlus2, UvMode::kSmooth};
+
+// The texture coordinates of the corners of (sub-)face k of face f in kLinear mode, in the
+// lattice's corner order: for a quad mesh the face's own corners, otherwise the corner uv,
+// the midpoint of edge k, the centroid and the midpoint of edge k-1.
+std::array<Vec2d, 4> linear_frame(const PolygonSoup& soup, std::size_t f, int k) {
+  const std::size_t first = soup.face_offsets[f], n = soup.face_size(f);
+  auto uv = [&](std::size_t c) { return soup.uvs[soup.corner_uv[first + c % n]]; };
+  if (k < 0) return {uv(0), uv(1), uv(2), uv(3)};
+  Vec2d centroid{};
+  for (std::size_t c = 0; c < n; ++c) centroid = centroid + (1.0 / n) * uv(c);
+  const std::size_t c = static_cast<std::size_t>(k);
+  return {uv(c), 0.5 * (uv(c) + uv(c + 1)), centroid, 0.5 * (uv(c + n - 1) + uv(c))};
+}
+
+// FVAR_LINEAR_ALL subdivides the UVs bilinearly: inside each (sub-)face the limit UV is the
+// bilinear interpolation of its frame at (i/N, j/N). Tolerance: rounding of a few weights of
+// at most 1 per level, on UVs of size ~1.
+TEST(OsdReference, LinearUvsAreBilinearInEachFace) {
+  for (const PolygonSoup& mesh : {grid(3, 2, false, bumpy), torus(8, 4), pyramid(), fan()})
+    for (const PolygonSoup& soup : {with_vertex_uvs(mesh), with_face_uvs(mesh)})
+      for (int depth : {1, 3}) {
+        OsdReference ref(soup, uv_options(depth, BoundaryMode::kEdgeOnly, UvMode::kLinear));
+        ASSERT_TRUE(ref.has_uvs());
+        const int n = ref.lattice_size();
+        for (int f = 0; f < ref.faces(); ++f)
+          for (int k = ref.all_quads() ? -1 : 0; k < std::max(ref.subfaces(f), 0); ++k) {
+            const std::array<Vec2d, 4> c = linear_frame(soup, f, k);
+            for (int j = 0; j <= n; ++j)
+              for (int i = 0; i <= n; ++i) {
+                const double u = double(i) / n, v = double(j) / n;
+                const Vec2d expected = ((1 - u) * (1 - v)) * c[0] + (u * (1 - v)) * c[1] +
+                                       (u * v) * c[2] + ((1 - u) * v) * c[3];
+                EXPECT_LT(distance(ref.at(f, k, i, j).uv, expected), 1e-14)
+                    << "depth " << depth << " face " << f << " sub-face " << k << " (" << i
+                    << "," << j << ")";
+              }
+          }
+      }
+}
+
+// Without seams FVAR_LINEAR_NONE gives the UVs the vertex rules, boundary rule included:
+// with uv = (x, y) of the control points, the limit UV is the (x, y) of the limit position.
+// Tolerance as for positions, 1e-12 of the mesh size.
+TEST(OsdReference, SmoothUvsWithoutSeamsFollowTheVertexRules) {
+  for (const PolygonSoup& mesh : {grid(3, 2, false, bumpy), fan(), half_disc(), pyramid(),
+                                  bipyramid()})
+    for (BoundaryMode mode : {BoundaryMode::kEdgeOnly, BoundaryMode::kEdgeAndCorner}) {
+      OsdReference ref(with_vertex_uvs(mesh), uv_options(3, mode, UvMode::kSmooth));
+      ASSERT_EQ(ref.uv_values(), ref.vertices());
+      const double tol = 1e-12 * diagonal(ref);
+      for (int f = 0; f < ref.faces(); ++f)
+        for (int k = ref.all_quads() ? -1 : 0; k < std::max(ref.subfaces(f), 0); ++k)
+          for (const LimitSample& s : ref.samples(f, k))
+            EXPECT_LT(distance(s.uv, Vec2d{s.position[0], s.position[1]}), tol)
+                << "face " << f << " sub-face " << k;
+    }
+}
+
+// Along an edge between two faces both see the same vertices; they see the same UV values
+// only where their corner_uv entries agree at the edge's ends (both ends: the whole edge;
+// one end: that end alone). Returns the number of seam edges.
+int expect_uv_seams_split_values(const PolygonSoup& soup, const OsdReference& ref) {
+  const int m = ref.all_quads() ? ref.lattice_size() : 2 * ref.lattice_size();
+  struct Side {
+    int face, edge;
+    std::uint32_t uv0, uv1;  // corner_uv at the edge's first and second vertex
+  };
+  std::map<std::pair<std::uint32_t, std::uint32_t>, Side> directed;
+  for (int f = 0; f < ref.faces(); ++f) {
+    const std::size_t first = soup.face_offsets[f], n = soup.face_size(f);
+    for (std::size_t e = 0; e < n; ++e)
+      directed[{soup.face_vertices[first + e], soup.face_vertices[first + (e + 1) % n]}] = {
+          f, static_cast<int>(e), soup.corner_uv[first + e], soup.corner_uv[first + (e + 1) % n]};
+  }
+  int seams = 0;
+  for (auto& [edge, a] : directed) {
+    auto twin = directed.find({edge.second, edge.first});
+    if (twin == directed.end()) continue;
+    const Side& b = twin->second;
+    const bool same_start = a.uv0 == b.uv1, same_end = a.uv1 == b.uv0;
+    seams += !(same_start && same_end);
+    for (int t = 0; t <= m; ++t) {
+      const Label la = edge_label(ref, a.face, a.edge, t);
+      const Label lb = edge_label(ref, b.face, b.edge, m - t);
+      const bool shared = (same_start && same_end) || (t == 0 && same_start) ||
+                          (t == m && same_end);
+      EXPECT_EQ(ref.vertex(a.face, la.subface, la.i, la.j),
+                ref.vertex(b.face, lb.subface, lb.i, lb.j));
+      const int va = ref.uv_value(a.face, la.subface, la.i, la.j);
+      const int vb = ref.uv_value(b.face, lb.subface, lb.i, lb.j);
+      EXPECT_EQ(va == vb, shared) << "faces " << a.face << " and " << b.face << " t " << t;
+      if (va == vb) {
+        EXPECT_EQ(ref.at(a.face, la.subface, la.i, la.j).uv,
+                  ref.at(b.face, lb.subface, lb.i, lb.j).uv);
+      }
+    }
+  }
+  return seams;
+}
+
+TEST(OsdReference, UvSeamsSplitValuesNotVertices) {
+  for (const char* name : {"catmark_fvar_bound0", "catmark_fvar_bound2"}) {
+    SCOPED_TRACE(name);
+    const PolygonSoup soup = read_osd_shape(name);
+    for (UvMode uv : kUvModes) {
+      SCOPED_TRACE(uv_mode_name(uv));
+      OsdReference ref(soup, uv_options(3, BoundaryMode::kEdgeOnly, uv));
+      // The shapes' seam runs along the row y = 0.5 (four edges), vt 11-15 below and 16-20
+      // above; catmark_fvar_bound0 also splits the boundary vertex at (0.5, 1).
+      EXPECT_GE(expect_uv_seams_split_values(soup, ref), 4);
+      EXPECT_GT(ref.uv_values(), ref.vertices());
+      // Faces 4 and 8 meet at the seam's start (vertex 10, (0, 0.4) below, (0, 0.6) above).
+      const int n = ref.lattice_size();
+      EXPECT_EQ(ref.vertex(4, -1, 0, n), ref.vertex(8, -1, 0, 0));
+      EXPECT_GT(distance(ref.at(4, -1, 0, n).uv, ref.at(8, -1, 0, 0).uv), 0.1);
+    }
+  }
+  for (const PolygonSoup& mesh : {pyramid(), fan(), grid(3, 2, true, bumpy)}) {
+    OsdReference joined(with_vertex_uvs(mesh), uv_options(2, BoundaryMode::kEdgeOnly,
+                                                          UvMode::kBoundaries));
+    EXPECT_EQ(expect_uv_seams_split_values(with_vertex_uvs(mesh), joined), 0);
+    OsdReference islands(with_face_uvs(mesh), uv_options(2, BoundaryMode::kEdgeOnly,
+                                                         UvMode::kBoundaries));
+    EXPECT_GT(expect_uv_seams_split_values(with_face_uvs(mesh), islands), 0);
+  }
+}
+
+// The largest distance of the UVs along face f's edge e from the straight line between the
+// edge's corner UVs, at the lattice's parameter (uniform along the edge).
+double edge_uv_deviation(const PolygonSoup& soup, const OsdReference& ref, int f, int e) {
+  const int m = ref.all_quads() ? ref.lattice_size() : 2 * ref.lattice_size();
+  const std::size_t first = soup.face_offsets[f], n = soup.face_size(f);
+  const Vec2d& a = soup.uvs[soup.corner_uv[first + e]];
+  const Vec2d& b = soup.uvs[soup.corner_uv[first + (e + 1) % n]];
+  double deviation = 0;
+  for (int t = 0; t <= m; ++t) {
+    const Label l = edge_label(ref, f, e, t);
+    const double s = double(t) / m;
+    deviation = std::max(deviation, distance(ref.at(f, l.subface, l.i, l.j).uv,
+                                             (1 - s) * a + s * b));
+  }
+  return deviation;
+}
+
+// FVAR_LINEAR_BOUNDARIES keeps every UV boundary edge (mesh boundary or seam) the straight
+// segment between its end values, parameterised uniformly; FVAR_LINEAR_NONE bends the
+// shapes' seams, whose values are not collinear. Tolerance: a few roundings of ~1e-16.
+TEST(OsdReference, BoundaryUvEdgesStayStraight) {
+  for (const PolygonSoup& soup : {read_osd_shape("catmark_fvar_bound0"),
+                                  with_face_uvs(pyramid()), with_vertex_uvs(fan())}) {
+    OsdReference ref(soup, uv_options(3, BoundaryMode::kEdgeAndCorner, UvMode::kBoundaries));
+    OsdReference smooth(soup, uv_options(3, BoundaryMode::kEdgeAndCorner, UvMode::kSmooth));
+    // A UV boundary edge has no twin with the same two corner_uv entries.
+    std::set<std::pair<std::uint32_t, std::uint32_t>> uv_edges;
+    for (std::size_t f = 0; f < soup.faces(); ++f)
+      for (std::size_t e = 0, n = soup.face_size(f); e < n; ++e)
+        uv_edges.insert({soup.corner_uv[soup.face_offsets[f] + e],
+                         soup.corner_uv[soup.face_offsets[f] + (e + 1) % n]});
+    int boundary_edges = 0;
+    double smooth_deviation = 0;
+    for (int f = 0; f < ref.faces(); ++f)
+      for (int e = 0, n = static_cast<int>(soup.face_size(f)); e < n; ++e) {
+        const std::uint32_t a = soup.corner_uv[soup.face_offsets[f] + e];
+        const std::uint32_t b = soup.corner_uv[soup.face_offsets[f] + (e + 1) % n];
+        if (uv_edges.count({b, a})) continue;
+        ++boundary_edges;
+        EXPECT_LT(edge_uv_deviation(soup, ref, f, e), 1e-14) << "face " << f << " edge " << e;
+        smooth_deviation = std::max(smooth_deviation, edge_uv_deviation(soup, smooth, f, e));
+      }
+    EXPECT_GT(boundary_edges, 3);
+    EXPECT_GT(smooth_deviation, 1e-3);
+  }
+}
+
+// Constant UVs split into one island per face: every value off its vertex's topology. The
+// limit is the constant to rounding (a few 1e-16 per level) only with the exact crease
+// weights: OpenSubdiv's float ones would give 1 + 3e-8 times it.
+TEST(OsdReference, UvCreaseLimitUsesExactWeights) {
+  PolygonSoup soup = with_face_uvs(grid(3, 2, false, bumpy));
+  const Vec2d constant = {0.75, 1.0};
+  std::fill(soup.uvs.begin(), soup.uvs.end(), constant);
+  for (UvMode uv : {UvMode::kSmooth, UvMode::kCornersOnly}) {
+    OsdReference ref(soup, uv_options(3, BoundaryMode::kEdgeOnly, uv));
+    for (int f = 0; f < ref.faces(); ++f)
+      for (const LimitSample& s : ref.samples(f, -1))
+        EXPECT_LT(distance(s.uv, constant), 1e-14) << uv_mode_name(uv) << " face " << f;
+  }
+}
+
+// Limit UVs do not depend on the depth they are taken at: sample (i, j) at depth r is sample
+// (4i, 4j) at depth r+2. catmark_fvar_bound2's semi-sharp corners (sharpness up to 2.1) are
+// gone by level 3.
+TEST(OsdReference, CoarseUvsAreInsideTheFineOnes) {
+  struct Case {
+    PolygonSoup soup;
+    bool with_creases;
+    int depth;
+  };
+  for (const Case& c : {Case{read_osd_shape("catmark_fvar_bound0"), false, 2},
+                        Case{read_osd_shape("catmark_fvar_bound2"), true, 3},
+                        Case{with_face_uvs(pyramid()), false, 2},
+                        Case{with_vertex_uvs(bipyramid()), false, 2}})
+    for (UvMode uv : kUvModes) {
+      SCOPED_TRACE(uv_mode_name(uv));
+      const OsdReference coarse(c.soup, uv_options(c.depth, BoundaryMode::kEdgeOnly, uv,
+                                                   c.with_creases));
+      const OsdReference fine(c.soup, uv_options(c.depth + 2, BoundaryMode::kEdgeOnly, uv,
+                                                 c.with_creases));
+      const int n = coarse.lattice_size();
+      for (int f = 0; f < coarse.faces(); ++f)
+        for (int k = coarse.all_quads() ? -1 : 0; k < std::max(coarse.subfaces(f), 0); ++k)
+          for (int j = 0; j <= n; ++j)
+            for (int i = 0; i <= n; ++i)
+              EXPECT_LT(distance(coarse.at(f, k, i, j).uv, fine.at(f, k, 4 * i, 4 * j).uv), 1e-12)
+                  << "face " << f << " sub-face " << k << " (" << i << "," << j << ")";
+    }
+}
+
+TEST(OsdReference, UvsNeedAModeAndData) {
+  const PolygonSoup soup = with_vertex_uvs(cube());
+  EXPECT_FALSE(OsdReference(soup, 1, BoundaryMode::kEdgeOnly).has_uvs());
+  EXPECT_FALSE(OsdReference(cube(), uv_options(1, BoundaryMode::kEdgeOnly, UvMode::kLinear))
+                   .has_uvs());
+  const OsdReference ref(soup, uv_options(1, BoundaryMode::kEdgeOnly, UvMode::kLinear));
+  EXPECT_TRUE(ref.has_uvs());
+  EXPECT_EQ(ref.uv_values(), ref.vertices());
+  PolygonSoup bad = soup;
+  bad.corner_uv.pop_back();
+  EXPECT_THROW(OsdReference(bad, uv_options(1, BoundaryMode::kEdgeOnly, UvMode::kLinear)),
+               std::invalid_argument);
+  bad = soup;
+  bad.corner_uv[3] = static_cast<std::uint32_t>(bad.uvs.size());
+  EXPECT_THROW(OsdReference(bad, uv_options(1, BoundaryMode::kEdgeOnly, UvMode::kLinear)),
+               std::invalid_argument);
 }
 
 }  // namespace
