@@ -43,11 +43,8 @@ OutputFormat output_format(const TessellateOptions& o) {
 
 std::string display_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
-void print_warnings(const PolygonSoup& soup, const std::string& input) {
+void print_warnings(const PolygonSoup& soup) {
   for (const std::string& w : soup.warnings) std::cerr << "fdtess: warning: " << w << "\n";
-  if (!soup.holes.empty())
-    std::cerr << "fdtess: warning: " << display_name(input) << ": " << soup.holes.size()
-              << " hole tags are not yet honoured; those faces are tessellated\n";
 }
 
 std::uint64_t peak_rss_bytes() {
@@ -110,7 +107,7 @@ int run_tessellate(const TessellateOptions& options) {
   read.allow_external_paths = options.allow_external_paths;
 
   PolygonSoup soup = read_input(options.input, read);
-  if (!options.quiet) print_warnings(soup, options.input);
+  if (!options.quiet) print_warnings(soup);
   const BoundaryMode boundary =
       options.boundary.value_or(soup.boundary_tag.value_or(BoundaryMode::kEdgeAndCorner));
   say(options, "read " + display_name(options.input) + ": " + std::to_string(soup.faces()) +

@@ -254,22 +254,23 @@ TEST_F(TessellateCli, StatsIsOneJsonObjectOnTheLastLineOfStderr) {
 }
 
 // Creases and corners are honoured, silently; holes are not yet, and say so once.
-TEST_F(TessellateCli, WarnsOnceAboutHoleTagsOnly) {
+TEST_F(TessellateCli, CreaseCornerAndHoleTagsAreHonouredWithoutWarnings) {
   std::string obj = slurp(std::string(FDTESS_SOURCE_DIR) + "/data/cube.obj");
   obj += "t crease 4/1/0 0 1 1 2 2.0\nt corner 1/1/0 6 3.0\n";
   { std::ofstream(file("creased.obj")) << obj; }
-  Run creased = tessellate(path("creased.obj") + " -o " + path("out.glb"));
+  Run creased = tessellate(path("creased.obj") + " -o " + path("out.glb") + " --stats");
   EXPECT_EQ(creased.exit_code, 0) << creased.err;
-  EXPECT_EQ(creased.err, "");
   obj += "t hole 1/0/0 2\n";
   { std::ofstream(file("tagged.obj")) << obj; }
-  Run r = tessellate(path("tagged.obj") + " -o " + path("out.glb"));
+  Run r = tessellate(path("tagged.obj") + " -o " + path("out.glb") + " --stats");
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(r.err, "fdtess: warning: " + file("tagged.obj").string() +
-                       ": 1 hole tags are not yet honoured; those faces are tessellated\n");
-  Run quiet = tessellate(path("tagged.obj") + " -o " + path("out.glb") + " -q");
-  EXPECT_EQ(quiet.exit_code, 0);
-  EXPECT_EQ(quiet.err, "");
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  // One face of six is a hole: five sixths of the triangles.
+  auto triangles = [](const std::string& stats) {
+    const auto at = stats.find("\"output_triangles\":");
+    return std::stoull(stats.substr(at + 19));
+  };
+  EXPECT_EQ(6 * triangles(r.err), 5 * triangles(creased.err));
 }
 
 // catmark_chaikin0 and catmark_chaikin1 differ only in their creasemethod tag (normal, chaikin):

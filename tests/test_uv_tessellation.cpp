@@ -114,7 +114,7 @@ TEST_P(UvModes, TheSidesOfASeamAreWrittenOnceEachWithIdenticalPositionBits) {
         if (sides.size() == 1) continue;
         ++seam_points;
         for (const CollectedSample* side : sides) {
-          EXPECT_TRUE(same_bits(side->position, sides[0]->position) && same_bits(side->normal, sides[0]->normal))
+          EXPECT_TRUE(same_bits(side->position, sides[0]->position))
               << soup.source << " depth " << depth << " point " << index;
         }
       }

@@ -38,6 +38,7 @@ class UvMeshBuilder {
     soup_.face_offsets = c_.soup.face_offsets;
     soup_.face_origin = c_.soup.face_origin;
     soup_.crease_method = c_.soup.crease_method;
+    soup_.holes = c_.soup.holes;
     soup_.face_vertices.assign(c_.soup.face_vertices.size(), 0);
     for (VertexIndex v : m_.vertices())
       if (!m_.is_isolated(v)) split_vertex(v);

@@ -191,6 +191,7 @@ std::vector<ChunkPlan> plan_chunks(const Tessellator& tessellator, std::uint64_t
     return vertices <= max_vertices;
   });
   for (const FaceRange& range : ranges) {
+    if (range.size() == 1 && quads.is_hole(range.first)) continue;  // nothing to write
     if (range.size() == 1 && row * row > max_vertices) {
       const int rows = static_cast<int>(max_vertices / row - 1);  // quad rows a band
       for (int r = 0; r < n; r += rows) {
@@ -202,6 +203,7 @@ std::vector<ChunkPlan> plan_chunks(const Tessellator& tessellator, std::uint64_t
       continue;
     }
     const LatticeNumbering numbering(quads, n, range);
+    if (numbering.triangle_count() == 0) continue;  // holes only
     plans.push_back({range, 0, 0, numbering.vertex_count(), numbering.triangle_count()});
   }
   return plans;

@@ -68,6 +68,12 @@ LatticeNumbering::LatticeNumbering(const QuadMesh& quads, int size, FaceRange pa
   owned_.assign(faces, 0);
   offsets_.assign(faces + std::size_t{1}, 0);
   for (std::uint32_t f = 0; f < faces; ++f) {
+    // A hole owns nothing and touches nothing: its border belongs to its other faces.
+    if (quads.is_hole(f)) {
+      offsets_[f + 1] = offsets_[f];
+      continue;
+    }
+    if (range_.contains(f)) ++emitted_faces_;
     ElementBits bits = 0;
     for (int k = 0; k < 4; ++k) {
       const HalfedgeIndex h = face_halfedge(f, k);
@@ -76,8 +82,7 @@ LatticeNumbering::LatticeNumbering(const QuadMesh& quads, int size, FaceRange pa
         owner = f;
         bits |= corner_bit(k);
       }
-      const HalfedgeIndex o = quads.mesh.opposite(h);
-      const std::uint32_t g = quads.mesh.is_border(o) ? kNoFace : static_cast<std::uint32_t>(quads.mesh.face(o).idx());
+      const std::uint32_t g = neighbour(f, h);
       if (g == f) throw std::logic_error("face " + std::to_string(f) + " is its own neighbour");
       if (g > f) bits |= edge_bit(k);
     }
@@ -91,16 +96,15 @@ void LatticeNumbering::find_imports() {
   const SurfaceMesh& mesh = quads_.mesh;
   std::vector<std::pair<std::uint32_t, ElementBits>> wanted;
   for (std::uint32_t f = range_.first; f < range_.last; ++f) {
+    if (quads_.is_hole(f)) continue;
     for (int k = 0; k < 4; ++k) {
       const HalfedgeIndex h = face_halfedge(f, k);
       const VertexIndex v = mesh.source(h);
       const std::uint32_t vertex_owner = vertex_owner_[v.idx()];
       if (vertex_owner < range_.first)
         wanted.emplace_back(vertex_owner, corner_bit(corner_number(vertex_owner, v)));
-      const HalfedgeIndex o = mesh.opposite(h);
-      if (mesh.is_border(o)) continue;
-      const std::uint32_t g = static_cast<std::uint32_t>(mesh.face(o).idx());
-      if (g < range_.first) wanted.emplace_back(g, edge_bit(edge_number(g, o)));  // g owns it
+      const std::uint32_t g = neighbour(f, h);
+      if (g < range_.first) wanted.emplace_back(g, edge_bit(edge_number(g, mesh.opposite(h))));  // g owns it
     }
   }
   std::sort(wanted.begin(), wanted.end());
@@ -112,6 +116,14 @@ void LatticeNumbering::find_imports() {
     imp.first = prefix_;
     prefix_ += element_samples(imp.elements, n_);
   }
+}
+
+std::uint32_t LatticeNumbering::neighbour(std::uint32_t f, HalfedgeIndex h) const {
+  (void)f;
+  const HalfedgeIndex o = quads_.mesh.opposite(h);
+  if (quads_.mesh.is_border(o)) return kNoFace;
+  const auto g = static_cast<std::uint32_t>(quads_.mesh.face(o).idx());
+  return quads_.is_hole(g) ? kNoFace : g;
 }
 
 HalfedgeIndex LatticeNumbering::face_halfedge(std::uint32_t f, int k) const {
@@ -133,6 +145,7 @@ int LatticeNumbering::corner_number(std::uint32_t f, VertexIndex v) const {
 }
 
 bool LatticeNumbering::owns(std::uint32_t f, int i, int j) const {
+  if (quads_.is_hole(f)) return false;
   const ElementBits e = element_of(n_, i, j);
   return e == 0 || (ownership(f) & e);
 }
@@ -199,13 +212,15 @@ std::vector<FaceRange> split_faces(
   // mark[v]: the first face of the range that last touched vertex v, which names the range.
   std::vector<std::uint32_t> mark(mesh.num_vertices(), kNoFace);
   // The samples face f adds to the range that starts at `first`: the rule of LatticeNumbering.
-  auto added = [&](std::uint32_t f, std::uint32_t first) {
+  auto added = [&](std::uint32_t f, std::uint32_t first) -> std::uint64_t {
+    if (quads.is_hole(f)) return 0;
     std::uint64_t count = m * m;
     HalfedgeIndex h = quads.first_halfedge[f];
     for (int k = 0; k < 4; ++k, h = mesh.next(h)) {
       if (mark[mesh.source(h).idx()] != first) ++count;
       const HalfedgeIndex o = mesh.opposite(h);
-      const bool shared = !mesh.is_border(o) && mesh.face(o).idx() >= first && mesh.face(o).idx() < f;
+      const bool shared = !mesh.is_border(o) && !quads.is_hole(mesh.face(o).idx()) &&
+                          mesh.face(o).idx() >= first && mesh.face(o).idx() < f;
       if (!shared) count += m;
     }
     return count;
@@ -215,16 +230,18 @@ std::vector<FaceRange> split_faces(
   std::uint64_t vertices = 0, triangles = 0;
   for (std::uint32_t f = 0; f < faces; ++f) {
     std::uint64_t count = added(f, first);
-    if (f > first && !fits(vertices + count, triangles + face_triangles)) {
+    const std::uint64_t tris = quads.is_hole(f) ? 0 : face_triangles;
+    if (f > first && !fits(vertices + count, triangles + tris)) {
       ranges.push_back({first, f});
       first = f;
       vertices = triangles = 0;
       count = added(f, first);
     }
     HalfedgeIndex h = quads.first_halfedge[f];
-    for (int k = 0; k < 4; ++k, h = mesh.next(h)) mark[mesh.source(h).idx()] = first;
+    if (!quads.is_hole(f))
+      for (int k = 0; k < 4; ++k, h = mesh.next(h)) mark[mesh.source(h).idx()] = first;
     vertices += count;
-    triangles += face_triangles;
+    triangles += tris;
   }
   if (faces > first) ranges.push_back({first, faces});
   return ranges;

@@ -9,7 +9,8 @@
 // edges and corners of which it is the first (lowest-numbered) face; a face's owned samples form
 // one contiguous block, in the row-major order in which the tessellator emits them (j, then i),
 // and the blocks follow in face order. So tessellating the faces in order produces the vertex
-// buffer in index order, and a shared sample gets exactly one value: its owner's.
+// buffer in index order, and a shared sample gets exactly one value: its owner's. A hole face
+// counts as absent: it owns nothing, and its edges and corners go to the faces around it.
 //
 // Frames. Sample (i, j) of face f: i runs from corner 0 to corner 1, j from corner 0 to corner 3
 // (QuadMesh::first_halfedge). Edge k of a face runs from corner k to corner k+1; a point at
@@ -55,7 +56,9 @@ class LatticeNumbering {
   int size() const { return n_; }
   FaceRange range() const { return range_; }
   std::uint64_t vertex_count() const { return prefix_ + own_count(); }
-  std::uint64_t triangle_count() const { return 2ull * range_.size() * n_ * n_; }
+  std::uint64_t triangle_count() const { return 2ull * emitted_faces_ * n_ * n_; }
+  // Whether face f is a hole (QuadMesh::hole): it owns no sample and has no quads.
+  bool is_hole(std::uint32_t f) const { return quads_.is_hole(f); }
 
   // Whether face f (any face of the mesh) owns its sample (i, j).
   bool owns(std::uint32_t f, int i, int j) const;
@@ -97,6 +100,8 @@ class LatticeNumbering {
   // The index in this numbering of sample (i, j) of face g, which owns it.
   std::uint64_t index_of_owned(std::uint32_t g, int i, int j) const;
   HalfedgeIndex face_halfedge(std::uint32_t f, int k) const;
+  // The face across face f's halfedge h, or none (kNoFace) on the border or at a hole.
+  std::uint32_t neighbour(std::uint32_t f, HalfedgeIndex h) const;
   int edge_number(std::uint32_t f, HalfedgeIndex h) const;
   int corner_number(std::uint32_t f, VertexIndex v) const;
   void find_imports();
@@ -109,6 +114,7 @@ class LatticeNumbering {
   std::vector<std::uint32_t> vertex_owner_;  // per vertex of the quad mesh
   std::vector<Import> imports_;              // by face
   std::uint64_t prefix_ = 0;                 // samples imported
+  std::uint64_t emitted_faces_ = 0;          // faces of the range that are not holes
 };
 
 // Cuts the faces [0, F) into consecutive ranges, each as long as `fits(vertices, triangles)`

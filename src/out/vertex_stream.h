@@ -76,12 +76,13 @@ std::uint64_t run_vertex_pass(const Tessellator& tessellator, const LatticeNumbe
 
 // Calls quad(a, b, c, d) for the lattice quads of rows [row_begin, row_end) of `face`,
 // row-major: the corners (i, j), (i+1, j), (i+1, j+1), (i, j+1), counter-clockwise like the
-// face. Indices are relative to the numbering. `below` and `above` are scratch rows of
+// face (none for a hole). Indices are relative to the numbering. `below` and `above` are scratch rows of
 // numbering.size() + 1 entries.
 template <class Quad>
 void for_each_quad_in_rows(const LatticeNumbering& numbering, std::uint32_t face, int row_begin,
                            int row_end, std::vector<std::uint64_t>& below,
                            std::vector<std::uint64_t>& above, Quad&& quad) {
+  if (numbering.is_hole(face)) return;  // a hole has no quads
   const int n = numbering.size();
   const LatticeNumbering::FaceIndices indices(numbering, face);
   for (int i = 0; i <= n; ++i) below[i] = indices.index(i, row_begin);

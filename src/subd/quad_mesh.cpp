@@ -223,9 +223,18 @@ CreaseTables refined_tables(const SurfaceMesh& m, const QuadMesh& q, const Creas
   return t;
 }
 
-}  // namespace
+// Marks the faces whose control face is a hole.
+void mark_holes(const PolygonSoup& soup, QuadMesh& q) {
+  if (soup.holes.empty()) return;
+  std::vector<std::uint8_t> control_hole(soup.faces(), 0);
+  for (std::uint32_t f : soup.holes)
+    if (f < control_hole.size()) control_hole[f] = 1;
+  q.hole.resize(q.base_face.size());
+  for (std::size_t f = 0; f < q.hole.size(); ++f) q.hole[f] = control_hole[q.base_face[f]];
+}
 
-QuadMesh make_quad_mesh(const ControlMesh& control, BoundaryMode mode, const CreaseSettings& creases) {
+
+QuadMesh make_quad_mesh_of_faces(const ControlMesh& control, BoundaryMode mode, const CreaseSettings& creases) {
   CreaseTables tables = control_tables(control, mode, creases);
   if (all_quads(control)) return copy_quads(control, std::move(tables));
   const SurfaceMesh& m = control.mesh;
@@ -251,6 +260,14 @@ QuadMesh make_quad_mesh(const ControlMesh& control, BoundaryMode mode, const Cre
     }
   }
   take_tables(q, refined_tables(m, q, tables, mode, creases.method));
+  return q;
+}
+
+}  // namespace
+
+QuadMesh make_quad_mesh(const ControlMesh& control, BoundaryMode mode, const CreaseSettings& creases) {
+  QuadMesh q = make_quad_mesh_of_faces(control, mode, creases);
+  mark_holes(control.soup, q);
   return q;
 }
 

@@ -22,6 +22,10 @@ struct QuadMesh {
   std::vector<std::uint32_t> base_face;
   std::vector<std::uint32_t> sub_face;
   bool refined = false;
+  // Per face: 1 where its control face is a hole (`t hole`): it is evaluated, since its
+  // neighbours' surface is unchanged, but not emitted. Empty when there are no holes.
+  std::vector<std::uint8_t> hole;
+  bool is_hole(std::uint32_t f) const { return f < hole.size() && hole[f] != 0; }
   // Creases (crease.h), per edge and per vertex of `mesh`: edge sharpness (infinite on the
   // boundary), each vertex's crease data (a boundary corner is infinitely sharp under
   // edge-and-corner, as OpenSubdiv makes it), and whether a vertex has sharpness or a sharp

@@ -1,7 +1,7 @@
 #pragma once
 // Where the two sides of a UV seam get their positions. A sample on a seam is written once per
-// side (the output is welded by the UV mesh), but both copies must carry the same position and
-// normal to the bit, or the surface cracks. So the face that owns the sample in the position
+// side (the output is welded by the UV mesh), but both copies must carry the same position to
+// the bit, or the surface cracks. (Normals stay each side's own: a seam can be a crease.) So the face that owns the sample in the position
 // mesh (the first face to touch it) computes it, and every other face that writes a copy
 // takes that face's value instead of its own: it tessellates the few rows of the owner that
 // hold the shared edge or corner (tessellating a face alone gives exactly the values it gives

@@ -76,63 +76,56 @@ class UvRows {
   int band_begin_ = -1, band_end_ = -1;
 };
 
-// The values a face takes across UV seams (seam_sources.h) for the rows it is emitting:
-// per borrowed corner one sample, per borrowed edge one per lattice step.
+// The positions a face takes across UV seams (seam_sources.h), fetched as the face's rows reach
+// them: per borrowed element a segment of at most kSegment steps is kept, so memory does not
+// grow with the depth. Normals stay the face's own: where a seam is also a sharp crease, each
+// side has its own normal.
 class BorrowedValues {
  public:
-  explicit BorrowedValues(int size) : n_(size) {
-    for (auto& e : edge_) e.resize(static_cast<std::size_t>(size) + 1);
-  }
+  BorrowedValues(int size, TessellationWorker& owners) : n_(size), owners_(owners) {}
 
-  // Fetches what face `g`'s rows [row_begin, row_end) need, tessellating the owners' rows.
-  void fetch(const FaceBorrows* b, int row_begin, int row_end, TessellationWorker& owners) {
+  void begin(const FaceBorrows* b) {
     borrows_ = b;
-    if (!b) return;
-    for (int e = 0; e < 8; ++e) {
-      if (!(b->elements & (1u << e))) continue;
-      int lo = n_ + 1, hi = -1;  // rows of the owner that hold what this band needs
-      for (int t = 0; t <= n_; ++t) {
-        int i, j;
-        if (!our_point(e, t, i, j) || j < row_begin || j >= row_end) continue;
-        int oi, oj;
-        owner_point(b->from[e].element, t, oi, oj);
-        lo = std::min(lo, oj);
-        hi = std::max(hi, oj);
-      }
-      if (hi < lo) continue;
-      Collector c{this, e, b->from[e].element};
-      owners.run_rows(c, b->from[e].owner, lo, hi + 1);
-    }
+    for (Segment& s : segments_) s.first = s.last = -1;
   }
 
-  // Replaces (p, n) by the borrowed value where (i, j) is a borrowed sample.
-  void apply(int i, int j, Vec3r& p, Vec3r& n) const {
+  // Replaces p by the borrowed position where (i, j) is a borrowed sample.
+  void apply(int i, int j, Vec3r& p) {
     if (!borrows_ || (i != 0 && i != n_ && j != 0 && j != n_)) return;
     int e, t;
     element_of(i, j, e, t);
     if (!(borrows_->elements & (1u << e))) return;
-    const Value& v = e < 4 ? corner_[e] : edge_[e - 4][static_cast<std::size_t>(t)];
-    p = v.position;
-    n = v.normal;
+    Segment& s = segments_[e];
+    if (t < s.first || t > s.last) fetch(e, t);
+    p = s.positions[t - s.first];
   }
 
  private:
-  struct Value {
-    Vec3r position, normal;
+  static constexpr int kSegment = 256;
+  struct Segment {
+    int first = -1, last = -1;  // steps held, inclusive
+    Vec3r positions[kSegment];
   };
 
-  // Our element e's point at step t (corners: t = 0 only). False past its ends.
-  bool our_point(int e, int t, int& i, int& j) const {
-    if (e < 4) {
-      if (t != 0) return false;
-      i = (e == 1 || e == 2) ? n_ : 0;
-      j = (e >= 2) ? n_ : 0;
-      return true;
+  // Steps [t, ...) of element e in the order our rows reach them: edges 2 and 3 are reached
+  // from their far end.
+  void fetch(int e, int t) {
+    Segment& s = segments_[e];
+    const bool backwards = e == 6 || e == 7;
+    if (e < 4) s.first = s.last = 0;
+    else if (backwards) s.first = std::max(1, t - kSegment + 1), s.last = t;
+    else s.first = t, s.last = std::min(n_ - 1, t + kSegment - 1);
+    const int theirs = borrows_->from[e].element;
+    int lo = n_, hi = 0;  // the owner's rows that hold them
+    for (int u : {s.first, s.last}) {
+      int oi, oj;
+      owner_point(theirs, u, oi, oj);
+      lo = std::min(lo, oj), hi = std::max(hi, oj);
     }
-    if (t == 0 || t == n_) return false;
-    edge_point(e - 4, t, n_, i, j);
-    return true;
+    Collector c(this, e, theirs);
+    owners_.run_rows(c, borrows_->from[e].owner, lo, hi + 1);
   }
+
   // The owner's lattice point for our step t: the same corner, or the same edge run the other
   // way (the two faces of an edge of an oriented mesh run it in opposite directions).
   void owner_point(int owner_element, int t, int& i, int& j) const {
@@ -143,7 +136,7 @@ class BorrowedValues {
     }
     edge_point(owner_element - 4, n_ - t, n_, i, j);
   }
-  // Which of our border elements (i, j) is on, and its step along it.
+  // Which border element (i, j) is on (corner k = k, edge k = 4 + k), and its step along it.
   void element_of(int i, int j, int& e, int& t) const {
     t = 0;
     if ((i == 0 || i == n_) && (j == 0 || j == n_)) {
@@ -156,39 +149,36 @@ class BorrowedValues {
     else e = 7, t = n_ - j;
   }
 
+  // Picks the segment's samples out of the owner's rows.
   struct Collector : SampleSink {
     Collector(BorrowedValues* v, int e, int oe) : values(v), ours(e), theirs(oe) {}
     BorrowedValues* values;
     int ours, theirs;
     void samples(const SampleSpan& s) override {
       const int n = values->n_;
+      Segment& seg = values->segments_[ours];
       for (int k = 0; k < s.count; ++k) {
         const int i = s.first + k, j = s.row;
-        Value v{s.positions[k], s.normals ? s.normals[k] : Vec3r{}};
-        if (theirs < 4) {
-          int oi, oj;
-          values->owner_point(theirs, 0, oi, oj);
-          if (i == oi && j == oj) values->corner_[ours] = v;
-          continue;
-        }
+        if (i != 0 && i != n && j != 0 && j != n) continue;
         int e, t;
-        if ((i != 0 && i != n && j != 0 && j != n)) continue;
         values->element_of(i, j, e, t);
-        if (e == theirs && t > 0 && t < n) values->edge_[ours - 4][static_cast<std::size_t>(n - t)] = v;
+        if (e != theirs) continue;
+        const int step = theirs < 4 ? 0 : n - t;  // our step
+        if (step >= seg.first && step <= seg.last) seg.positions[step - seg.first] = s.positions[k];
       }
     }
   };
 
   int n_;
+  TessellationWorker& owners_;
   const FaceBorrows* borrows_ = nullptr;
-  Value corner_[4];
-  std::vector<Value> edge_[4];
+  Segment segments_[8];
 };
 
 // Collects the emitter's samples into fixed-size spans for the sink.
 class SpanBuffer {
  public:
-  SpanBuffer(SampleSink& sink, bool normals, UvRows* uvs, const BorrowedValues* borrowed)
+  SpanBuffer(SampleSink& sink, bool normals, UvRows* uvs, BorrowedValues* borrowed)
       : sink_(sink), normals_(normals), uvs_(uvs), borrowed_(borrowed) {}
 
   void begin(std::uint32_t face) { face_ = face; }
@@ -205,7 +195,7 @@ class SpanBuffer {
       first_ = i;
       row_ = j;
     }
-    if (borrowed_) borrowed_->apply(i, j, p, n);
+    if (borrowed_) borrowed_->apply(i, j, p);
     positions_[count_] = p;
     normals_buf_[count_] = n;
     if (uvs_) uvs_buf_[count_] = uvs_->at(i, j);
@@ -221,7 +211,7 @@ class SpanBuffer {
   SampleSink& sink_;
   bool normals_;
   UvRows* uvs_;
-  const BorrowedValues* borrowed_;
+  BorrowedValues* borrowed_;
   std::uint32_t face_ = 0;
   int row_ = 0, first_ = 0, count_ = 0;
   Vec3r positions_[kSpanCapacity];
@@ -365,8 +355,8 @@ TessellationWorker::TessellationWorker(const Tessellator& tessellator, bool own_
   if (own_values_only || !tessellator.has_uvs_) return;
   const int n = tessellator.lattice_size();
   state_->uvs = std::make_unique<UvRows>(tessellator.uv_tessellator_.get(), &tessellator.linear_uvs_, n);
-  state_->borrowed = std::make_unique<BorrowedValues>(n);
   state_->owners = std::make_unique<TessellationWorker>(tessellator, true);
+  state_->borrowed = std::make_unique<BorrowedValues>(n, *state_->owners);
 }
 
 TessellationWorker::~TessellationWorker() = default;
@@ -394,7 +384,7 @@ void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin
   if (row_begin == 0) sink.begin_face(id, st.plan.size);
   if (st.uvs) {
     st.uvs->begin(id);
-    st.borrowed->fetch(tess_.seams_.of(id), row_begin, row_end, *st.owners);
+    st.borrowed->begin(tess_.seams_.of(id));
   }
   SpanBuffer buffer(sink, st.normals, st.uvs.get(), st.borrowed.get());
   buffer.begin(id);
