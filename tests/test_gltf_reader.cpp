@@ -258,7 +258,8 @@ TEST(GltfReader, KeepsEachCornersTexcoord) {
   p["attributes"]["TEXCOORD_0"] = b.texcoords({0, 0, 1, 0, 1, 1, 0.5f, 0, 1, 1, 0, 1});
   const PolygonSoup soup = gltf_text(b.text());
   ASSERT_EQ(soup.corner_uv.size(), 6u);
-  const std::vector<fdtess::Vec2d> expected = {{0, 0}, {1, 0}, {1, 1}, {0.5, 0}, {1, 1}, {0, 1}};
+  // As 1 - v: the soup's v runs up the image, glTF's down.
+  const std::vector<fdtess::Vec2d> expected = {{0, 1}, {1, 1}, {1, 0}, {0.5, 1}, {1, 0}, {0, 0}};
   for (std::size_t c = 0; c < 6; ++c) EXPECT_EQ(soup.uvs[soup.corner_uv[c]], expected[c]) << c;
   EXPECT_EQ(soup.uvs.size(), 5u);                    // (1,1) at vertex 2 is shared
   EXPECT_EQ(soup.corner_uv[2], soup.corner_uv[4]);   // no seam at vertex 2
@@ -275,8 +276,23 @@ TEST(GltfReader, NormalizedIntegerTexcoordsMapToTheUnitInterval) {
   b.doc["bufferViews"].back()["byteStride"] = 4;
   const PolygonSoup soup = gltf_text(b.text());
   ASSERT_EQ(soup.uvs.size(), 3u);
-  EXPECT_EQ(soup.uvs[soup.corner_uv[1]], (fdtess::Vec2d{1, 0}));
-  EXPECT_EQ(soup.uvs[soup.corner_uv[2]], (fdtess::Vec2d{0, 0.2}));
+  EXPECT_EQ(soup.uvs[soup.corner_uv[1]], (fdtess::Vec2d{1, 1}));
+  EXPECT_EQ(soup.uvs[soup.corner_uv[2]], (fdtess::Vec2d{0, 1 - 51.0 / 255}));
+}
+
+TEST(GltfReader, StoresOneMinusVExactlySoThatFlippingBackGivesTheFloat) {
+  GltfBuilder b;
+  json& p = b.primitive(0, b.positions({0, 0, 0, 1, 0, 0, 0, 1, 0}));
+  const std::vector<float> v = {0.1f, 0.7f, 3.0e-5f};
+  p["attributes"]["TEXCOORD_0"] = b.texcoords({0.25f, v[0], 0.5f, v[1], 0.75f, v[2]});
+  const PolygonSoup soup = gltf_text(b.text());
+  ASSERT_EQ(soup.corner_uv.size(), 3u);
+  for (std::size_t c = 0; c < 3; ++c) {
+    const fdtess::Vec2d& uv = soup.uvs[soup.corner_uv[c]];
+    EXPECT_EQ(uv[1], 1.0 - double(v[c])) << c;
+    EXPECT_EQ(float(1.0 - uv[1]), v[c]) << c;
+    EXPECT_EQ(1.0 - uv[1], double(v[c])) << c << ": exact in double";
+  }
 }
 
 TEST(GltfReader, SparseAccessorsReplaceTheListedElements) {

@@ -583,7 +583,10 @@ std::uint32_t SoupBuilder::weld_uv(std::uint32_t position, const double* uv, std
   if (!std::isfinite(uv[0]) || !std::isfinite(uv[1])) {
     throw InputError(file_, place, "TEXCOORD_0 " + std::to_string(vertex) + " is not finite");
   }
-  const Vec2d q{uv[0] + 0.0, uv[1] + 0.0};
+  // glTF's v runs down the image, the soup's (OBJ's) up: 1 - v, exact in double for a float v
+  // of 0 or of magnitude 2^-29 to 2^52 (its 24 bits and the 1 then fit in 53), so the writer's
+  // 1 - v gives the float back.
+  const Vec2d q{uv[0] + 0.0, 1.0 - uv[1]};
   const std::array<std::uint64_t, 3> key{position, std::bit_cast<std::uint64_t>(q[0]),
                                          std::bit_cast<std::uint64_t>(q[1])};
   const auto [it, added] = uvs_.try_emplace(key, static_cast<std::uint32_t>(soup_.uvs.size()));

@@ -7,7 +7,8 @@
 // a warning. glTF splits vertices at UV and normal seams, so vertices are welded by exact
 // position (equal coordinates, -0 equal to +0) to recover the surface's topology, while each
 // corner keeps its TEXCOORD_0 in uvs/corner_uv (one uvs entry per distinct value at a vertex,
-// so a UV seam is where a vertex's corners use different entries). Only vertices some
+// so a UV seam is where a vertex's corners use different entries), as 1 - v: the soup has v
+// running up the image, as OBJ does, glTF down. Only vertices some
 // triangle uses are kept.
 // Node transforms are not applied: positions are mesh-local. Images are never decoded.
 // face_origin is "mesh M primitive P".

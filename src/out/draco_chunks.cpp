@@ -100,14 +100,9 @@ class BandSink : public SampleSink {
   bool all_taken() const { return next_ == borrowed_.size(); }
 
  private:
+  // As the vertex pass does, for glTF.
   void put(std::size_t at, const SampleSpan& s, int k) {
-    FloatVertex& v = out_.vertices[at];
-    const Vec3r& p = s.positions[k];
-    v = {{float(p.x), float(p.y), float(p.z)}, {0, 0, 1}};
-    // As the vertex pass: +Z where the surface has no normal direction.
-    if (s.normals && (s.normals[k].x != 0 || s.normals[k].y != 0 || s.normals[k].z != 0))
-      v.normal[0] = float(s.normals[k].x), v.normal[1] = float(s.normals[k].y),
-      v.normal[2] = float(s.normals[k].z);
+    out_.vertices[at] = float_vertex(s, k, UvOrigin::kTop);
   }
   ChunkMesh& out_;
   int n_, row_first_;
@@ -120,7 +115,7 @@ class BandSink : public SampleSink {
 std::vector<Borrowed> borrowed_samples(const Tessellator& tessellator, const ChunkPlan& plan) {
   const int n = tessellator.lattice_size(), r0 = plan.rows_first, r1 = plan.rows_last;
   const std::uint32_t f = plan.faces.first;
-  const BorderOwners owners(tessellator.quad_mesh(), n);
+  const BorderOwners owners(tessellator.welding_mesh(), n);
   auto local = [&](int i, int j) { return static_cast<std::uint32_t>((j - r0) * (n + 1) + i); };
   std::vector<Borrowed> b;
   if (r0 == 0) {
@@ -174,6 +169,7 @@ class AppendingWriter : public VertexWriter {
  public:
   explicit AppendingWriter(std::vector<FloatVertex>& out) : out_(out) {}
   void vertices(std::span<const FloatVertex> run) override { out_.insert(out_.end(), run.begin(), run.end()); }
+  UvOrigin uv_origin() const override { return UvOrigin::kTop; }
 
  private:
   std::vector<FloatVertex>& out_;
@@ -182,7 +178,7 @@ class AppendingWriter : public VertexWriter {
 }  // namespace
 
 std::vector<ChunkPlan> plan_chunks(const Tessellator& tessellator, std::uint64_t max_vertices) {
-  const QuadMesh& quads = tessellator.quad_mesh();
+  const QuadMesh& quads = tessellator.welding_mesh();
   const int n = tessellator.lattice_size();
   const std::uint64_t row = static_cast<std::uint64_t>(n) + 1;
   if (max_vertices < 2 * row) throw std::logic_error("chunk smaller than two lattice rows");
@@ -211,12 +207,13 @@ void build_chunk(const Tessellator& tessellator, const ChunkPlan& plan, ChunkMes
                  const std::function<bool()>& cancelled) {
   out.vertices.clear();
   out.indices.clear();
+  out.uvs = tessellator.has_uvs();
   out.vertices.reserve(plan.vertices);
   out.indices.reserve(3 * plan.triangles);
   if (plan.band()) {
     build_band(tessellator, plan, out, cancelled);
   } else {
-    const LatticeNumbering numbering(tessellator.quad_mesh(), tessellator.lattice_size(), plan.faces);
+    const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size(), plan.faces);
     AppendingWriter writer(out.vertices);
     run_vertex_pass(tessellator, numbering, writer, cancelled);
     for_each_quad(numbering, cancelled, [&](std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t d) {

@@ -3,7 +3,8 @@
 // whole mesh in memory (Draco): each chunk holds at most a given number of vertices, so the
 // memory a chunk needs is bounded by that number, whatever the depth or the output size.
 //
-// A chunk is either a run of whole faces, welded as a part of out/lattice_numbering.h, or,
+// A chunk is either a run of whole faces, welded as a part of out/lattice_numbering.h (over
+// Tessellator::welding_mesh(), so a UV seam splits its samples), or,
 // where one face's lattice alone is larger than a chunk (deep levels), a band of rows of one
 // face. Either way every sample a chunk holds carries its owner's value, bit for bit: a sample
 // on a face border that the chunk's face does not own is taken from the owning face's own
@@ -41,10 +42,12 @@ struct ChunkPlan {
 // lattice rows, 2 (N + 1), checked by the caller), in face order. From the topology alone.
 std::vector<ChunkPlan> plan_chunks(const Tessellator& tessellator, std::uint64_t max_vertices);
 
-// One chunk as a mesh: vertices and triangle corner indices into them.
+// One chunk as a mesh: vertices and triangle corner indices into them. FloatVertex::uv is in
+// glTF's convention (1 - v) and meaningful when `uvs` (the tessellation has texture coordinates).
 struct ChunkMesh {
   std::vector<FloatVertex> vertices;
   std::vector<std::uint32_t> indices;
+  bool uvs = false;
 };
 
 // Evaluates one chunk into `out` (its buffers are reused). `cancelled` as in WriteOptions.

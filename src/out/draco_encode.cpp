@@ -12,9 +12,11 @@
 namespace fdtess {
 namespace {
 
-int add_vec3(draco::Mesh& mesh, draco::GeometryAttribute::Type type, int expected_id) {
+int add_float_attribute(draco::Mesh& mesh, draco::GeometryAttribute::Type type, int components,
+                        int expected_id) {
   draco::GeometryAttribute a;
-  a.Init(type, nullptr, 3, draco::DT_FLOAT32, false, sizeof(float) * 3, 0);
+  a.Init(type, nullptr, static_cast<std::int8_t>(components), draco::DT_FLOAT32, false,
+         sizeof(float) * components, 0);
   const int id = mesh.AddAttribute(a, true, mesh.num_points());
   if (id != expected_id || mesh.attribute(id)->unique_id() != static_cast<std::uint32_t>(expected_id))
     throw std::logic_error("Draco attribute ids differ from the ones the JSON names");
@@ -24,14 +26,19 @@ int add_vec3(draco::Mesh& mesh, draco::GeometryAttribute::Type type, int expecte
 // The chunk as a Draco mesh: one attribute value per point (identity mapping), as welded.
 void fill_mesh(const ChunkMesh& chunk, draco::Mesh& mesh) {
   mesh.set_num_points(static_cast<std::uint32_t>(chunk.vertices.size()));
-  const int position = add_vec3(mesh, draco::GeometryAttribute::POSITION, kDracoPositionId);
-  const int normal = add_vec3(mesh, draco::GeometryAttribute::NORMAL, kDracoNormalId);
+  const int position = add_float_attribute(mesh, draco::GeometryAttribute::POSITION, 3, kDracoPositionId);
+  const int normal = add_float_attribute(mesh, draco::GeometryAttribute::NORMAL, 3, kDracoNormalId);
   draco::PointAttribute* p = mesh.attribute(position);
   draco::PointAttribute* n = mesh.attribute(normal);
+  draco::PointAttribute* uv =
+      chunk.uvs ? mesh.attribute(add_float_attribute(mesh, draco::GeometryAttribute::TEX_COORD, 2,
+                                                     kDracoTexcoordId))
+                : nullptr;
   for (std::size_t k = 0; k < chunk.vertices.size(); ++k) {
     const draco::AttributeValueIndex at(static_cast<std::uint32_t>(k));
     p->SetAttributeValue(at, chunk.vertices[k].position);
     n->SetAttributeValue(at, chunk.vertices[k].normal);
+    if (uv) uv->SetAttributeValue(at, chunk.vertices[k].uv);
   }
   const std::size_t faces = chunk.indices.size() / 3;
   mesh.SetNumFaces(faces);
@@ -79,6 +86,13 @@ DracoGrid draco_grid(const Bounds& surface) {
     range = std::max(range, surface.max[a] - surface.min[a]);
   }
   g.range = range > 0 ? range : 1;
+  float uv_range = 0;
+  for (int a = 0; a < 2; ++a) {
+    // Without texture coordinates the bounds are empty (min > max): the grid is unused.
+    g.uv_origin[a] = surface.uv_min[a] <= surface.uv_max[a] ? surface.uv_min[a] : 0;
+    uv_range = std::max(uv_range, surface.uv_max[a] - surface.uv_min[a]);
+  }
+  g.uv_range = uv_range > 0 ? uv_range : 1;
   return g;
 }
 
@@ -90,6 +104,9 @@ void encode_chunk(const ChunkMesh& chunk, const DracoGrid& grid, const DracoOpti
   encoder.SetAttributeExplicitQuantization(kDracoPositionId, options.position_bits, 3,
                                            grid.origin.data(), grid.range);
   encoder.SetAttributeQuantization(kDracoNormalId, options.normal_bits);
+  if (chunk.uvs)
+    encoder.SetAttributeExplicitQuantization(kDracoTexcoordId, options.uv_bits, 2,
+                                             grid.uv_origin.data(), grid.uv_range);
   const int speed = kMaxDracoLevel - options.level;
   encoder.SetSpeedOptions(speed, speed);
   encoder.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);

@@ -61,22 +61,28 @@ std::string fixed_vec3(const std::array<float, 3>& v) {
   return s;
 }
 
-// The JSON up to and including `"buffers":[`. Its length depends on the number of chunks
-// alone, not on their counts, bounds, offsets or lengths.
-std::string json_head(const std::vector<ChunkRecord>& chunks) {
+// The JSON up to and including `"buffers":[`. Its length depends on the number of chunks (and
+// whether there are texture coordinates) alone, not on their counts, bounds, offsets or
+// lengths. Accessors per chunk: POSITION, NORMAL, the indices, then TEXCOORD_0 with `uvs`.
+std::string json_head(const std::vector<ChunkRecord>& chunks, bool uvs) {
   using std::to_string;
   std::string j;
   append(j, "{\"asset\":{\"generator\":\"fdtess ", kVersion,
          "\",\"version\":\"2.0\"},\"extensionsUsed\":[\"KHR_draco_mesh_compression\"],"
          "\"extensionsRequired\":[\"KHR_draco_mesh_compression\"],\"scene\":0,"
          "\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"mesh\":0}],\"meshes\":[{\"primitives\":[");
+  const std::size_t per_chunk = uvs ? 4 : 3;
   for (std::size_t p = 0; p < chunks.size(); ++p) {
-    append(j, p ? "," : "", "{\"attributes\":{\"NORMAL\":", to_string(3 * p + 1),
-           ",\"POSITION\":", to_string(3 * p), "},\"indices\":", to_string(3 * p + 2),
-           ",\"mode\":", to_string(kTriangles),
+    const std::size_t a = per_chunk * p;
+    append(j, p ? "," : "", "{\"attributes\":{\"NORMAL\":", to_string(a + 1),
+           ",\"POSITION\":", to_string(a));
+    if (uvs) append(j, ",\"TEXCOORD_0\":", to_string(a + 3));
+    append(j, "},\"indices\":", to_string(a + 2), ",\"mode\":", to_string(kTriangles),
            ",\"extensions\":{\"KHR_draco_mesh_compression\":{\"bufferView\":", to_string(p),
            ",\"attributes\":{\"NORMAL\":", to_string(kDracoNormalId),
-           ",\"POSITION\":", to_string(kDracoPositionId), "}}}}");
+           ",\"POSITION\":", to_string(kDracoPositionId));
+    if (uvs) append(j, ",\"TEXCOORD_0\":", to_string(kDracoTexcoordId));
+    j += "}}}}";
   }
   j += "]}],\"accessors\":[";
   for (std::size_t p = 0; p < chunks.size(); ++p) {
@@ -89,6 +95,9 @@ std::string json_head(const std::vector<ChunkRecord>& chunks) {
            ",\"count\":", count, ",\"type\":\"VEC3\"},{\"componentType\":",
            to_string(index_type), ",\"count\":", fixed_integer(3 * c.triangles),
            ",\"type\":\"SCALAR\"}");
+    if (uvs)
+      append(j, ",{\"componentType\":", to_string(kFloat), ",\"count\":", count,
+             ",\"type\":\"VEC2\"}");
   }
   j += "],\"bufferViews\":[";
   for (std::size_t p = 0; p < chunks.size(); ++p) {
@@ -117,12 +126,14 @@ void check_options(const DracoOptions& o, int lattice_size) {
 class BoundsWriter : public VertexWriter {
  public:
   void vertices(std::span<const FloatVertex> run) override { bounds.add(run); }
+  UvOrigin uv_origin() const override { return UvOrigin::kTop; }
   Bounds bounds;
 };
 
-// The whole surface's bounds, by one evaluation pass that stores nothing.
+// The whole surface's bounds (texture coordinates as glTF has them), by one evaluation pass
+// that stores nothing.
 Bounds surface_bounds(const Tessellator& tessellator, const std::function<bool()>& cancelled) {
-  const LatticeNumbering numbering(tessellator.quad_mesh(), tessellator.lattice_size());
+  const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size());
   BoundsWriter writer;
   run_vertex_pass(tessellator, numbering, writer, cancelled);
   return writer.bounds;
@@ -131,6 +142,7 @@ Bounds surface_bounds(const Tessellator& tessellator, const std::function<bool()
 // What every Draco output starts from: the options checked, the chunks planned, the grid.
 struct Job {
   const DracoOptions& draco;
+  bool uvs = false;  // the primitives have TEXCOORD_0
   std::vector<ChunkPlan> plans;
   std::vector<ChunkRecord> records;  // counts from the plans; the rest filled as encoded
   DracoGrid grid;
@@ -139,7 +151,8 @@ struct Job {
 Job start_job(const Tessellator& tessellator, const WriteOptions& options) {
   if (!options.draco) throw std::logic_error("Draco writer without Draco options");
   check_options(*options.draco, tessellator.lattice_size());
-  Job job{*options.draco, plan_chunks(tessellator, options.draco->chunk_vertices), {}, {}};
+  Job job{*options.draco, tessellator.has_uvs(),
+          plan_chunks(tessellator, options.draco->chunk_vertices), {}, {}};
   for (const ChunkPlan& p : job.plans) {
     ChunkRecord r;
     r.vertices = p.vertices, r.triangles = p.triangles;
@@ -226,8 +239,8 @@ void write_words(OutputFile& out, std::initializer_list<std::uint32_t> words) {
   }
 }
 
-std::string glb_json(const std::vector<ChunkRecord>& records, std::uint64_t bin_bytes) {
-  std::string json = json_head(records);
+std::string glb_json(const Job& job, std::uint64_t bin_bytes) {
+  std::string json = json_head(job.records, job.uvs);
   append(json, "{\"byteLength\":", fixed_integer(bin_bytes), "}]}");
   json.resize(pad4(json.size()), ' ');
   return json;
@@ -320,7 +333,7 @@ std::string bin_path(const std::string& gltf_path, std::size_t part, std::string
 WriteResult write_draco_glb(const Tessellator& tessellator, const WriteOptions& options) {
   Job job = start_job(tessellator, options);
   OutputFile out(options.path);
-  const std::string placeholder = glb_json(job.records, 0);
+  const std::string placeholder = glb_json(job, 0);
   const std::uint64_t json_at = kGlbHeaderBytes + kChunkHeaderBytes;
   const std::uint64_t bin_at = json_at + placeholder.size() + kChunkHeaderBytes;
   std::uint64_t bin_bytes = 0;
@@ -333,7 +346,7 @@ WriteResult write_draco_glb(const Tessellator& tessellator, const WriteOptions& 
       put_padded(out, bin_at, bytes, r);
     });
     bin_bytes = out.size() - bin_at;
-    const std::string json = glb_json(job.records, bin_bytes);
+    const std::string json = glb_json(job, bin_bytes);
     if (json.size() != placeholder.size()) throw std::logic_error("Draco GLB JSON changed length");
     unsigned char word[4];
     store_le32(word, static_cast<std::uint32_t>(out.size()));
@@ -347,7 +360,7 @@ WriteResult write_draco_glb(const Tessellator& tessellator, const WriteOptions& 
       put_padded(spill, 0, bytes, r);
     });
     bin_bytes = spill.size();
-    const std::string json = glb_json(job.records, bin_bytes);
+    const std::string json = glb_json(job, bin_bytes);
     write_words(out, {kGlbMagic, kGlbVersion, static_cast<std::uint32_t>(bin_at + bin_bytes),
                       static_cast<std::uint32_t>(json.size()), kChunkJson});
     out.write(json);
@@ -380,7 +393,7 @@ WriteResult write_draco_gltf(const Tessellator& tessellator, const WriteOptions&
     });
     append(buffers, bins.size() > 1 ? "," : "", "{\"byteLength\":", std::to_string(bins.back()->size()),
            ",\"uri\":\"", uri, "\"}");
-    out.write(json_head(job.records) + buffers + "]}\n");
+    out.write(json_head(job.records, job.uvs) + buffers + "]}\n");
     for (auto& bin : bins) bytes += bin->size(), bin->commit();
   } else {
     SpillFile spill;
@@ -391,7 +404,7 @@ WriteResult write_draco_gltf(const Tessellator& tessellator, const WriteOptions&
       spill.write(kZeros, pad4(data.size()) - data.size());
       sizes.back() = spill.size() - starts.back();
     });
-    out.write(json_head(job.records));
+    out.write(json_head(job.records, job.uvs));
     for (std::size_t b = 0; b < starts.size(); ++b) {
       append(buffers, b ? "," : "", "{\"byteLength\":", std::to_string(sizes[b]),
              ",\"uri\":\"data:application/octet-stream;base64,");

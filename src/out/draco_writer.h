@@ -18,8 +18,9 @@
 // POSITION min/max of the decoded positions (each chunk is decoded once after encoding for
 // them, which also checks its counts). The accessors have no bufferView: a reader without Draco
 // cannot read the file, so KHR_draco_mesh_compression is in extensionsUsed and
-// extensionsRequired. Attributes: POSITION and NORMAL (TEXCOORD_0 once the tessellator
-// produces texture coordinates; uv_bits is for it).
+// extensionsRequired. Attributes: POSITION and NORMAL, and TEXCOORD_0 (as 1 - v, glTF's
+// convention) when the tessellation has texture coordinates, quantized to uv_bits on one grid
+// for all chunks, like POSITION, from the texture coordinates of the whole surface.
 //
 // Layout: GLB, one buffer; its JSON has fixed-width numbers, rewritten at the end on a seekable
 // file. .gltf: the chunks in NAME.bin (NAME-1.bin, ... past WriteOptions::max_buffer_bytes),

@@ -32,18 +32,24 @@ constexpr std::uint64_t kMaxUint16Vertices = 0xFFFF, kMaxUint32Vertices = 0xFFFF
 std::uint64_t pad4(std::uint64_t n) { return (n + 3) & ~std::uint64_t{3}; }
 
 // One primitive: a range of faces welded by itself, with its two buffer views in one buffer.
+// Accessors: POSITION, NORMAL, the indices, then TEXCOORD_0 when there are texture coordinates
+// (interleaved after the normal, stride 32), so that an output without them is as before.
 struct Part {
   FaceRange faces;
   std::uint64_t vertices = 0, indices = 0;
   int index_bytes = 4;
   std::size_t buffer = 0;
-  std::uint64_t vertex_view_bytes() const { return 24 * vertices; }
+  bool uvs = false;
+  int accessors() const { return uvs ? 4 : 3; }
+  std::uint64_t vertex_stride() const { return vertex_bytes(uvs); }
+  std::uint64_t vertex_view_bytes() const { return vertex_stride() * vertices; }
   std::uint64_t index_view_bytes() const { return indices * static_cast<std::uint64_t>(index_bytes); }
   std::uint64_t data_bytes() const { return vertex_view_bytes() + index_view_bytes(); }
 };
 
-Part make_part(const LatticeNumbering& numbering, std::size_t buffer) {
+Part make_part(const LatticeNumbering& numbering, std::size_t buffer, bool uvs) {
   Part p;
+  p.uvs = uvs;
   p.faces = numbering.range();
   p.vertices = numbering.vertex_count();
   p.indices = 3 * numbering.triangle_count();
@@ -81,9 +87,11 @@ std::string json_head(const std::vector<Part>& parts, const std::vector<Bounds>*
          "\",\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0]}],"
          "\"nodes\":[{\"mesh\":0}],\"meshes\":[{\"primitives\":[");
   for (std::size_t p = 0; p < parts.size(); ++p) {
-    append(j, p ? "," : "", "{\"attributes\":{\"NORMAL\":", to_string(3 * p + 1),
-           ",\"POSITION\":", to_string(3 * p), "},\"indices\":", to_string(3 * p + 2),
-           ",\"mode\":", to_string(kTriangles), "}");
+    const std::size_t a = parts[p].accessors() * p;
+    append(j, p ? "," : "", "{\"attributes\":{\"NORMAL\":", to_string(a + 1),
+           ",\"POSITION\":", to_string(a));
+    if (parts[p].uvs) append(j, ",\"TEXCOORD_0\":", to_string(a + 3));
+    append(j, "},\"indices\":", to_string(a + 2), ",\"mode\":", to_string(kTriangles), "}");
   }
   j += "]}],\"accessors\":[";
   bounds_at.clear();
@@ -102,13 +110,17 @@ std::string json_head(const std::vector<Part>& parts, const std::vector<Bounds>*
     append(j, ",{\"bufferView\":", to_string(2 * p + 1), ",\"byteOffset\":0,\"componentType\":",
            to_string(part.index_bytes == 2 ? kUnsignedShort : kUnsignedInt), ",\"count\":",
            to_string(part.indices), ",\"type\":\"SCALAR\"}");
+    if (part.uvs)
+      append(j, ",{\"bufferView\":", view, ",\"byteOffset\":", to_string(kVertexBytes),
+             ",\"componentType\":", to_string(kFloat), ",\"count\":", count, ",\"type\":\"VEC2\"}");
   }
   j += "],\"bufferViews\":[";
   for (std::size_t p = 0; p < parts.size(); ++p) {
     const Part& part = parts[p];
     const std::string buffer = to_string(part.buffer);
     append(j, p ? "," : "", "{\"buffer\":", buffer, ",\"byteOffset\":0,\"byteLength\":",
-           to_string(part.vertex_view_bytes()), ",\"byteStride\":24,\"target\":",
+           to_string(part.vertex_view_bytes()), ",\"byteStride\":", to_string(part.vertex_stride()),
+           ",\"target\":",
            to_string(kArrayBuffer), "},{\"buffer\":", buffer, ",\"byteOffset\":",
            to_string(part.vertex_view_bytes()), ",\"byteLength\":",
            to_string(part.index_view_bytes()), ",\"target\":", to_string(kElementArrayBuffer),
@@ -166,21 +178,25 @@ class Base64Stream : public ByteStream {
   int held_ = 0;
 };
 
-// The vertex pass into a stream, as 24-byte records; finds the bounds on the way.
+// The vertex pass into a stream, as 24-byte records (32 with texture coordinates); finds the
+// bounds on the way.
 class BinaryVertexWriter : public VertexWriter {
  public:
-  explicit BinaryVertexWriter(ByteStream* out) : out_(out) {}
+  BinaryVertexWriter(ByteStream* out, bool uvs) : out_(out), uvs_(uvs) {}
   void vertices(std::span<const FloatVertex> run) override {
     bounds.add(run);
     if (!out_) return;
-    bytes_.resize(run.size() * sizeof(FloatVertex));
-    for (std::size_t k = 0; k < run.size(); ++k) store_vertex_le(bytes_.data() + 24 * k, run[k]);
+    const std::size_t stride = vertex_bytes(uvs_);
+    bytes_.resize(run.size() * stride);
+    for (std::size_t k = 0; k < run.size(); ++k) store_vertex_le(bytes_.data() + stride * k, run[k], uvs_);
     out_->write(bytes_.data(), bytes_.size());
   }
+  UvOrigin uv_origin() const override { return UvOrigin::kTop; }
   Bounds bounds;
 
  private:
   ByteStream* out_;  // null: bounds only
+  bool uvs_;
   std::vector<unsigned char> bytes_;
 };
 
@@ -282,7 +298,7 @@ void write_indices(const LatticeNumbering& numbering, int index_bytes, ByteStrea
 
 Bounds bounds_pass(const Tessellator& tessellator, const LatticeNumbering& numbering,
                    const std::function<bool()>& cancelled) {
-  BinaryVertexWriter bounds_only(nullptr);
+  BinaryVertexWriter bounds_only(nullptr, false);
   run_vertex_pass(tessellator, numbering, bounds_only, cancelled);
   return bounds_only.bounds;
 }
@@ -290,7 +306,7 @@ Bounds bounds_pass(const Tessellator& tessellator, const LatticeNumbering& numbe
 void write_part_data(const Tessellator& tessellator, const LatticeNumbering& numbering,
                      const Part& part, ByteStream& out, const std::function<bool()>& cancelled,
                      Bounds& bounds) {
-  BinaryVertexWriter vertices(&out);
+  BinaryVertexWriter vertices(&out, part.uvs);
   run_vertex_pass(tessellator, numbering, vertices, cancelled);
   write_indices(numbering, part.index_bytes, out, cancelled, tessellator.threads());
   bounds = vertices.bounds;
@@ -309,9 +325,9 @@ std::string glb_buffers(std::uint64_t bin_chunk) {
   return s;
 }
 
-GlbLayout glb_layout(const LatticeNumbering& numbering) {
+GlbLayout glb_layout(const LatticeNumbering& numbering, bool uvs) {
   GlbLayout l;
-  l.part = make_part(numbering, 0);
+  l.part = make_part(numbering, 0, uvs);
   l.bin_chunk = pad4(l.part.data_bytes());
   l.json = json_head({l.part}, nullptr, l.bounds_at);
   l.json += glb_buffers(l.bin_chunk);
@@ -331,12 +347,14 @@ void write_header_words(OutputFile& out, std::initializer_list<std::uint32_t> wo
 }  // namespace
 
 std::uint64_t predicted_glb_bytes(const Tessellator& tessellator) {
-  return glb_layout(LatticeNumbering(tessellator.quad_mesh(), tessellator.lattice_size())).total;
+  return glb_layout(LatticeNumbering(tessellator.welding_mesh(), tessellator.lattice_size()),
+                    tessellator.has_uvs())
+      .total;
 }
 
 WriteResult write_glb(const Tessellator& tessellator, const WriteOptions& options) {
-  const LatticeNumbering numbering(tessellator.quad_mesh(), tessellator.lattice_size());
-  GlbLayout l = glb_layout(numbering);
+  const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size());
+  GlbLayout l = glb_layout(numbering, tessellator.has_uvs());
   if (l.total > kMaxGlbBytes)
     throw UsageError(OutputFile::name_of(options.path) + ": the GLB would be " + std::to_string(l.total) +
                      " bytes, past the format's 4 GiB limit: write .gltf (any size) or use a "
@@ -420,9 +438,10 @@ BinName bin_name(const std::string& gltf_path, std::size_t part) {
 }
 
 std::vector<FaceRange> gltf_parts(const Tessellator& tessellator, std::uint64_t max_bytes) {
-  return split_faces(tessellator.quad_mesh(), tessellator.lattice_size(),
-                     [max_bytes](std::uint64_t vertices, std::uint64_t triangles) {
-                       return 24 * vertices + 12 * triangles <= max_bytes;  // uint32 indices
+  const std::uint64_t stride = vertex_bytes(tessellator.has_uvs());
+  return split_faces(tessellator.welding_mesh(), tessellator.lattice_size(),
+                     [max_bytes, stride](std::uint64_t vertices, std::uint64_t triangles) {
+                       return stride * vertices + 12 * triangles <= max_bytes;  // uint32 indices
                      });
 }
 
@@ -436,8 +455,8 @@ WriteResult write_gltf_external(const Tessellator& tessellator, WorkMeter& meter
   std::string buffers;
   WriteResult result;
   for (std::size_t p = 0; p < ranges.size(); ++p) {
-    const LatticeNumbering numbering(tessellator.quad_mesh(), tessellator.lattice_size(), ranges[p]);
-    parts.push_back(make_part(numbering, p));
+    const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size(), ranges[p]);
+    parts.push_back(make_part(numbering, p, tessellator.has_uvs()));
     const BinName name = bin_name(options.path, p);
     bins.push_back(std::make_unique<OutputFile>(name.path));
     FileStream stream(*bins.back());
@@ -465,11 +484,11 @@ WriteResult write_gltf_embedded(const Tessellator& tessellator, WorkMeter& meter
   const WriteOptions& options = meter.options();
   std::vector<Part> parts;
   std::vector<Bounds> bounds;
-  const QuadMesh& quads = tessellator.quad_mesh();
+  const QuadMesh& quads = tessellator.welding_mesh();
   const int n = tessellator.lattice_size();
   for (std::size_t p = 0; p < ranges.size(); ++p) {
     const LatticeNumbering numbering(quads, n, ranges[p]);
-    parts.push_back(make_part(numbering, p));
+    parts.push_back(make_part(numbering, p, tessellator.has_uvs()));
     bounds.push_back(bounds_pass(tessellator, numbering, options.cancelled));
   }
   std::vector<std::size_t> unused;
@@ -505,8 +524,8 @@ WriteResult write_gltf(const Tessellator& tessellator, const WriteOptions& optio
   const std::vector<FaceRange> ranges = gltf_parts(tessellator, options.max_buffer_bytes);
   std::uint64_t vertex_faces = 0, index_faces = 0;
   for (const FaceRange& r : ranges) {  // the index-width check, before any work
-    const LatticeNumbering numbering(tessellator.quad_mesh(), tessellator.lattice_size(), r);
-    make_part(numbering, 0);
+    const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size(), r);
+    make_part(numbering, 0, tessellator.has_uvs());
     vertex_faces += vertex_pass_faces(numbering);
     index_faces += r.size();
   }

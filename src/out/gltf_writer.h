@@ -3,9 +3,10 @@
 // 3.7.2 meshes, 4.4 the GLB container).
 //
 // One mesh of TRIANGLES with POSITION and NORMAL interleaved in one buffer view (byteStride 24,
-// so the vertex pass writes it in one go) and the indices in the buffer view after it: uint16
-// where every index fits below 65535 (the value glTF reserves), uint32 otherwise. POSITION
-// min/max are those of the float32 values written.
+// so the vertex pass writes it in one go; 32 with TEXCOORD_0 after them when the tessellation
+// has texture coordinates, stored as 1 - v since glTF's v runs down the image) and the indices
+// in the buffer view after it: uint16 where every index fits below 65535 (the value glTF
+// reserves), uint32 otherwise. POSITION min/max are those of the float32 values written.
 //
 // GLB: one buffer, at most kMaxGlbBytes in all; the size is known from the topology, and a GLB
 // that would be larger is refused before any work. Bounds: patched into fixed-width fields at the

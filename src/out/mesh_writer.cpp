@@ -37,17 +37,18 @@ std::uint64_t decimal_digits(std::uint64_t n) {
 
 // OBJ at its longest: every float as "-1.23456789e-38" (shortest round-trip text of a float is
 // at most 15 characters), every index with as many digits as the largest.
-std::uint64_t obj_bytes_bound(std::uint64_t vertices, std::uint64_t quads, bool triangles) {
+std::uint64_t obj_bytes_bound(std::uint64_t vertices, std::uint64_t quads, bool triangles, bool uvs) {
   constexpr std::uint64_t kFloat = 15, kHeader = 128;
-  const std::uint64_t vertex_lines = (1 + 3 * (1 + kFloat) + 1) + (2 + 3 * (1 + kFloat) + 1);
-  const std::uint64_t corner = 1 + 2 * decimal_digits(vertices) + 2;
+  const std::uint64_t vertex_lines = (1 + 3 * (1 + kFloat) + 1) + (2 + 3 * (1 + kFloat) + 1) +
+                                     (uvs ? 2 + 2 * (1 + kFloat) + 1 : 0);
+  const std::uint64_t corner = 1 + (uvs ? 3 : 2) * decimal_digits(vertices) + 2;
   const std::uint64_t faces = triangles ? 2 * quads * (2 + 3 * corner) : quads * (2 + 4 * corner);
   return kHeader + vertices * vertex_lines + faces;
 }
 
-std::uint64_t ply_bytes(std::uint64_t vertices, std::uint64_t quads, bool triangles) {
+std::uint64_t ply_bytes(std::uint64_t vertices, std::uint64_t quads, bool triangles, bool uvs) {
   constexpr std::uint64_t kHeader = 512;  // an upper bound of the fixed text header
-  return kHeader + 24 * vertices + (triangles ? 2 * quads * (1 + 12) : quads * (1 + 16));
+  return kHeader + (uvs ? 32 : 24) * vertices + (triangles ? 2 * quads * (1 + 12) : quads * (1 + 16));
 }
 
 std::string gib(std::uint64_t bytes) {
@@ -83,22 +84,25 @@ const char* output_format_name(OutputFormat format) {
 // 32-bit indices (its entropy coding only shrinks them; measured outputs are 5x to 100x
 // smaller), plus the JSON and chunk framing.
 std::uint64_t draco_bytes_bound(std::uint64_t vertices, std::uint64_t triangles,
-                                const DracoOptions& draco) {
+                                const DracoOptions& draco, bool uvs) {
   constexpr std::uint64_t kFraming = 64 << 10;
   const std::uint64_t bits = 3 * static_cast<std::uint64_t>(draco.position_bits) +
-                             2 * static_cast<std::uint64_t>(draco.normal_bits);
+                             2 * static_cast<std::uint64_t>(draco.normal_bits) +
+                             (uvs ? 2 * static_cast<std::uint64_t>(draco.uv_bits) : 0);
   return kFraming + vertices * ((bits + 7) / 8) + triangles * 12;
 }
 
 std::uint64_t predicted_output_bytes(const Tessellator& tessellator, const WriteOptions& options) {
   const bool gltf = options.format == OutputFormat::kGlb || options.format == OutputFormat::kGltf;
   if (gltf && !options.draco) return predicted_glb_bytes(tessellator);
-  const LatticeNumbering numbering(tessellator.quad_mesh(), tessellator.lattice_size());
-  if (gltf) return draco_bytes_bound(numbering.vertex_count(), numbering.triangle_count(), *options.draco);
+  const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size());
+  const bool uvs = tessellator.has_uvs();
+  if (gltf)
+    return draco_bytes_bound(numbering.vertex_count(), numbering.triangle_count(), *options.draco, uvs);
   const std::uint64_t quads = numbering.triangle_count() / 2;
   return options.format == OutputFormat::kObj
-             ? obj_bytes_bound(numbering.vertex_count(), quads, options.triangles)
-             : ply_bytes(numbering.vertex_count(), quads, options.triangles);
+             ? obj_bytes_bound(numbering.vertex_count(), quads, options.triangles, uvs)
+             : ply_bytes(numbering.vertex_count(), quads, options.triangles, uvs);
 }
 
 WriteResult write_tessellation(const Tessellator& tessellator, const WriteOptions& options) {

@@ -15,8 +15,8 @@ namespace {
 
 // Text is assembled in a chunk of this size before it goes to the output.
 constexpr std::size_t kChunk = 1 << 16;
-// Longest line: "f" and 4 corners of " N//N" with N up to 20 digits.
-constexpr std::size_t kMaxLine = 1 + 4 * (1 + 20 + 2 + 20) + 1;
+// Longest line: "f" and 4 corners of " N/N/N" with N up to 20 digits.
+constexpr std::size_t kMaxLine = 1 + 4 * (1 + 3 * 20 + 2) + 1;
 
 class TextChunk {
  public:
@@ -39,9 +39,10 @@ class TextChunk {
   std::size_t used_ = 0;
 };
 
-char* put_vec3(char* p, const char* tag, const float v[3]) {
+// "tag x y ..." with `count` floats, and the line's end.
+char* put_floats(char* p, const char* tag, const float* v, int count) {
   for (const char* t = tag; *t; ++t) *p++ = *t;
-  for (int a = 0; a < 3; ++a) {
+  for (int a = 0; a < count; ++a) {
     *p++ = ' ';
     p = float_text_shortest(p, v[a]);
   }
@@ -49,35 +50,42 @@ char* put_vec3(char* p, const char* tag, const float v[3]) {
   return p;
 }
 
+// "v", then "vt" (texture coordinates, v up as OBJ has it) when there are any, then "vn": each
+// vertex's lines carry the same index, so a face corner names one index thrice.
 class ObjVertexWriter : public VertexWriter {
  public:
-  explicit ObjVertexWriter(TextChunk& text) : text_(text) {}
+  ObjVertexWriter(TextChunk& text, bool uvs) : text_(text), uvs_(uvs) {}
   void vertices(std::span<const FloatVertex> run) override {
     for (const FloatVertex& v : run) {
-      char* p = put_vec3(text_.end(), "v", v.position);
-      text_.done(put_vec3(p, "vn", v.normal));
+      char* p = put_floats(text_.end(), "v", v.position, 3);
+      if (uvs_) p = put_floats(p, "vt", v.uv, 2);
+      text_.done(put_floats(p, "vn", v.normal, 3));
     }
   }
 
  private:
   TextChunk& text_;
+  bool uvs_;
 };
 
-// " N//N" with N the 1-based index.
-char* put_corner(char* p, std::uint64_t index) {
+// " N//N", or " N/N/N" with texture coordinates, with N the 1-based index.
+char* put_corner(char* p, std::uint64_t index, bool uvs) {
   *p++ = ' ';
   char* start = p;
   p = std::to_chars(p, p + 20, index + 1).ptr;
   const std::size_t digits = static_cast<std::size_t>(p - start);
   *p++ = '/';
+  if (uvs) {
+    for (std::size_t k = 0; k < digits; ++k) *p++ = start[k];
+  }
   *p++ = '/';
   for (std::size_t k = 0; k < digits; ++k) *p++ = start[k];
   return p;
 }
 
-char* put_face(char* p, std::initializer_list<std::uint64_t> corners) {
+char* put_face(char* p, bool uvs, std::initializer_list<std::uint64_t> corners) {
   *p++ = 'f';
-  for (std::uint64_t c : corners) p = put_corner(p, c);
+  for (std::uint64_t c : corners) p = put_corner(p, c, uvs);
   *p++ = '\n';
   return p;
 }
@@ -85,7 +93,8 @@ char* put_face(char* p, std::initializer_list<std::uint64_t> corners) {
 }  // namespace
 
 WriteResult write_obj(const Tessellator& tessellator, const WriteOptions& options) {
-  const LatticeNumbering numbering(tessellator.quad_mesh(), tessellator.lattice_size());
+  const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size());
+  const bool uvs = tessellator.has_uvs();
   const std::uint64_t quads = numbering.triangle_count() / 2;
   OutputFile out(options.path);
   out.write(std::string("# fdtess ") + kVersion + ": " + std::to_string(numbering.vertex_count()) +
@@ -93,15 +102,15 @@ WriteResult write_obj(const Tessellator& tessellator, const WriteOptions& option
             std::to_string(options.triangles ? 2 * quads : quads) +
             (options.triangles ? " triangles\n" : " quads\n"));
   TextChunk text(out);
-  ObjVertexWriter vertices(text);
+  ObjVertexWriter vertices(text, uvs);
   WorkMeter meter(options, vertex_pass_faces(numbering) + numbering.range().size());
   run_vertex_pass(tessellator, numbering, vertices, meter.options().cancelled);
   for_each_quad(numbering, meter.options().cancelled,
                 [&](std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t d) {
                   if (options.triangles) {
-                    text.done(put_face(put_face(text.end(), {a, b, c}), {a, c, d}));
+                    text.done(put_face(put_face(text.end(), uvs, {a, b, c}), uvs, {a, c, d}));
                   } else {
-                    text.done(put_face(text.end(), {a, b, c, d}));
+                    text.done(put_face(text.end(), uvs, {a, b, c, d}));
                   }
                 });
   meter.finish();

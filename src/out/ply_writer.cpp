@@ -17,23 +17,26 @@ constexpr std::uint64_t kMaxPlyVertices = std::uint64_t{1} << 32;
 
 class PlyVertexWriter : public VertexWriter {
  public:
-  explicit PlyVertexWriter(OutputFile& out) : out_(out) {}
+  PlyVertexWriter(OutputFile& out, bool uvs) : out_(out), uvs_(uvs) {}
   void vertices(std::span<const FloatVertex> run) override {
-    bytes_.resize(run.size() * sizeof(FloatVertex));
-    for (std::size_t k = 0; k < run.size(); ++k) store_vertex_le(bytes_.data() + 24 * k, run[k]);
+    const std::size_t stride = vertex_bytes(uvs_);
+    bytes_.resize(run.size() * stride);
+    for (std::size_t k = 0; k < run.size(); ++k) store_vertex_le(bytes_.data() + stride * k, run[k], uvs_);
     out_.write(bytes_.data(), bytes_.size());
   }
 
  private:
   OutputFile& out_;
+  bool uvs_;
   std::vector<unsigned char> bytes_;
 };
 
-std::string ply_header(std::uint64_t vertices, std::uint64_t faces) {
+std::string ply_header(std::uint64_t vertices, std::uint64_t faces, bool uvs) {
   return std::string("ply\nformat binary_little_endian 1.0\ncomment fdtess ") + kVersion +
          "\nelement vertex " + std::to_string(vertices) +
          "\nproperty float x\nproperty float y\nproperty float z"
-         "\nproperty float nx\nproperty float ny\nproperty float nz"
+         "\nproperty float nx\nproperty float ny\nproperty float nz" +
+         (uvs ? "\nproperty float s\nproperty float t" : "") +
          "\nelement face " + std::to_string(faces) +
          "\nproperty list uchar uint vertex_indices\nend_header\n";
 }
@@ -41,14 +44,15 @@ std::string ply_header(std::uint64_t vertices, std::uint64_t faces) {
 }  // namespace
 
 WriteResult write_ply(const Tessellator& tessellator, const WriteOptions& options) {
-  const LatticeNumbering numbering(tessellator.quad_mesh(), tessellator.lattice_size());
+  const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size());
+  const bool uvs = tessellator.has_uvs();
   if (numbering.vertex_count() > kMaxPlyVertices)
     throw UsageError("the output has " + std::to_string(numbering.vertex_count()) +
                      " vertices, more than PLY's 32-bit indices can name: use a lower depth, or .obj");
   const std::uint64_t quads = numbering.triangle_count() / 2;
   OutputFile out(options.path);
-  out.write(ply_header(numbering.vertex_count(), options.triangles ? 2 * quads : quads));
-  PlyVertexWriter vertices(out);
+  out.write(ply_header(numbering.vertex_count(), options.triangles ? 2 * quads : quads, uvs));
+  PlyVertexWriter vertices(out, uvs);
   WorkMeter meter(options, vertex_pass_faces(numbering) + numbering.range().size());
   run_vertex_pass(tessellator, numbering, vertices, meter.options().cancelled);
 

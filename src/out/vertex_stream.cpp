@@ -13,18 +13,6 @@ namespace {
 // Vertices are handed on in runs of this many: a fixed buffer, whatever the depth.
 constexpr std::size_t kRunCapacity = 4096;
 
-FloatVertex to_float(const Vec3r& p, const Vec3r* n) {
-  FloatVertex v{{float(p.x), float(p.y), float(p.z)}, {0, 0, 1}};
-  // glTF requires unit normals; where the surface has no normal direction (a degenerate
-  // point, where the tessellator gives the zero vector) +Z stands in.
-  if (n && (n->x != 0 || n->y != 0 || n->z != 0)) {
-    v.normal[0] = float(n->x);
-    v.normal[1] = float(n->y);
-    v.normal[2] = float(n->z);
-  }
-  return v;
-}
-
 // Keeps the samples that belong in the numbering's vertex buffer, in the order they come,
 // which is the index order: of an imported face the border samples it lends the part, of a face
 // in the range those it owns.
@@ -50,7 +38,7 @@ class SelectingSink : public SampleSink {
       const bool keep = import_ ? LatticeNumbering::on_elements(import_, n, i, s.row)
                                 : numbering_.owns(s.face, i, s.row);
       if (!keep) continue;
-      run_.push_back(to_float(s.positions[k], s.normals ? &s.normals[k] : nullptr));
+      run_.push_back(float_vertex(s, k, out_.uv_origin()));
       if (run_.size() == kRunCapacity) flush();
     }
   }
@@ -83,7 +71,8 @@ class SelectingSink : public SampleSink {
 // chunk order (faces_begun).
 class OwnedSamples : public ChunkSink {
  public:
-  OwnedSamples(const LatticeNumbering& numbering, std::size_t capacity) : numbering_(numbering) {
+  OwnedSamples(const LatticeNumbering& numbering, std::size_t capacity, UvOrigin origin)
+      : numbering_(numbering), origin_(origin) {
     run.reserve(capacity);
   }
   void clear() override {
@@ -98,7 +87,7 @@ class OwnedSamples : public ChunkSink {
   void samples(const SampleSpan& s) override {
     for (int k = 0; k < s.count; ++k)
       if (numbering_.owns(s.face, s.first + k, s.row))
-        run.push_back(to_float(s.positions[k], s.normals ? &s.normals[k] : nullptr));
+        run.push_back(float_vertex(s, k, origin_));
   }
 
   std::vector<FloatVertex> run;
@@ -106,16 +95,18 @@ class OwnedSamples : public ChunkSink {
 
  private:
   const LatticeNumbering& numbering_;
+  UvOrigin origin_;
 };
 
 void run_range_in_parallel(const Tessellator& tessellator, const LatticeNumbering& numbering,
-                           SelectingSink& sink, const std::function<bool()>& cancelled) {
+                           SelectingSink& sink, UvOrigin origin,
+                           const std::function<bool()>& cancelled) {
   ParallelOptions options;
   options.threads = tessellator.threads();
   const std::size_t capacity = options.samples_per_chunk + numbering.size() + 1;
   run_parallel_chunks(
       tessellator, options, numbering.range().first, numbering.range().last,
-      [&] { return std::make_unique<OwnedSamples>(numbering, capacity); },
+      [&] { return std::make_unique<OwnedSamples>(numbering, capacity, origin); },
       [&](ChunkSink& chunk) {
         const auto& owned = static_cast<const OwnedSamples&>(chunk);
         for (int f = 0; f < owned.faces_begun; ++f) check_cancelled(cancelled);
@@ -125,11 +116,34 @@ void run_range_in_parallel(const Tessellator& tessellator, const LatticeNumberin
 
 }  // namespace
 
+FloatVertex float_vertex(const SampleSpan& s, int k, UvOrigin origin) {
+  const Vec3r& p = s.positions[k];
+  FloatVertex v{{float(p.x), float(p.y), float(p.z)}, {0, 0, 1}, {0, 0}};
+  if (s.normals) {
+    const Vec3r& n = s.normals[k];
+    if (n.x != 0 || n.y != 0 || n.z != 0) {
+      v.normal[0] = float(n.x);
+      v.normal[1] = float(n.y);
+      v.normal[2] = float(n.z);
+    }
+  }
+  if (s.uvs) {
+    const Vec2r& uv = s.uvs[k];
+    v.uv[0] = float(uv.x);
+    v.uv[1] = float(origin == UvOrigin::kTop ? 1 - uv.y : uv.y);
+  }
+  return v;
+}
+
 void Bounds::add(std::span<const FloatVertex> run) {
   for (const FloatVertex& v : run) {
     for (int a = 0; a < 3; ++a) {
       min[a] = std::min(min[a], v.position[a]);
       max[a] = std::max(max[a], v.position[a]);
+    }
+    for (int a = 0; a < 2; ++a) {
+      uv_min[a] = std::min(uv_min[a], v.uv[a]);
+      uv_max[a] = std::max(uv_max[a], v.uv[a]);
     }
   }
 }
@@ -165,7 +179,7 @@ std::uint64_t run_vertex_pass(const Tessellator& tessellator, const LatticeNumbe
   }
   sink.select(0);
   if (tessellator.threads() > 1)
-    run_range_in_parallel(tessellator, numbering, sink, cancelled);
+    run_range_in_parallel(tessellator, numbering, sink, out.uv_origin(), cancelled);
   else
     tessellator.run(sink, numbering.range().first, numbering.range().last);
   sink.flush();
@@ -175,11 +189,13 @@ std::uint64_t run_vertex_pass(const Tessellator& tessellator, const LatticeNumbe
   return sink.written();
 }
 
-void store_vertex_le(unsigned char* p, const FloatVertex& v) {
-  const float* f[2] = {v.position, v.normal};
-  for (int a = 0; a < 6; ++a) {
+void store_vertex_le(unsigned char* p, const FloatVertex& v, bool uvs) {
+  const float f[8] = {v.position[0], v.position[1], v.position[2], v.normal[0],
+                      v.normal[1],   v.normal[2],   v.uv[0],       v.uv[1]};
+  const int floats = uvs ? 8 : 6;
+  for (int a = 0; a < floats; ++a) {
     std::uint32_t bits;
-    std::memcpy(&bits, &f[a / 3][a % 3], 4);
+    std::memcpy(&bits, &f[a], 4);
     store_le32(p + 4 * a, bits);
   }
 }

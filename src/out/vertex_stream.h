@@ -1,7 +1,8 @@
 #pragma once
 // What every writer shares: the vertex pass (the tessellator's samples, filtered to those each
 // face owns, rounded to float32, in index order) and the index pass (the lattice quads of every
-// face, as global indices, by formula).
+// face, as global indices, by formula). Faces share samples as Tessellator::welding_mesh()
+// says: with texture coordinates, a sample on a UV seam is a vertex per side.
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -16,21 +17,37 @@
 
 namespace fdtess {
 
-// One output vertex as every binary format stores it: position then normal, 24 bytes.
+// Which way a format's v runs: up the image (OBJ, PLY, and the tessellator's samples) or down
+// it (glTF's TEXCOORD_0, which is 1 - v).
+enum class UvOrigin { kBottom, kTop };
+
+// One output vertex: position and normal, then the texture coordinate (0, 0 when the
+// tessellation has none). The binary formats store the first 24 bytes, or all 32 with UVs.
 struct FloatVertex {
   float position[3];
   float normal[3];
+  float uv[2];
 };
-static_assert(sizeof(FloatVertex) == 24);
+static_assert(sizeof(FloatVertex) == 32);
+inline constexpr std::uint64_t kVertexBytes = 24, kVertexUvBytes = 32;
+inline std::uint64_t vertex_bytes(bool uvs) { return uvs ? kVertexUvBytes : kVertexBytes; }
+
+// Sample k of a span as a vertex: rounded to float; +Z where the normal is missing or zero (a
+// degenerate point), since glTF requires unit normals; v flipped for a kTop format, in double,
+// so that 1 - v of a v read from glTF gives back its float exactly.
+FloatVertex float_vertex(const SampleSpan& span, int k, UvOrigin origin);
 
 // Receives the vertices of the vertex pass, in index order, in runs.
 class VertexWriter {
  public:
   virtual ~VertexWriter() = default;
   virtual void vertices(std::span<const FloatVertex> run) = 0;
+  // How FloatVertex::uv is to be given to this writer.
+  virtual UvOrigin uv_origin() const { return UvOrigin::kBottom; }
 };
 
-// Exact bounds of float32 positions, as glTF's accessor min/max must be.
+// Exact bounds of float32 positions, as glTF's accessor min/max must be, and of the texture
+// coordinates (Draco's quantization grid).
 struct Bounds {
   std::array<float, 3> min{std::numeric_limits<float>::infinity(),
                            std::numeric_limits<float>::infinity(),
@@ -38,6 +55,10 @@ struct Bounds {
   std::array<float, 3> max{-std::numeric_limits<float>::infinity(),
                            -std::numeric_limits<float>::infinity(),
                            -std::numeric_limits<float>::infinity()};
+  std::array<float, 2> uv_min{std::numeric_limits<float>::infinity(),
+                              std::numeric_limits<float>::infinity()};
+  std::array<float, 2> uv_max{-std::numeric_limits<float>::infinity(),
+                              -std::numeric_limits<float>::infinity()};
   void add(std::span<const FloatVertex> run);
 };
 
@@ -114,7 +135,7 @@ inline void store_le16(unsigned char* p, std::uint16_t v) {
   p[0] = static_cast<unsigned char>(v);
   p[1] = static_cast<unsigned char>(v >> 8);
 }
-// FloatVertex as 24 little-endian bytes.
-void store_vertex_le(unsigned char* p, const FloatVertex& v);
+// FloatVertex as 24 little-endian bytes (position, normal), or 32 with `uvs` (then u, v).
+void store_vertex_le(unsigned char* p, const FloatVertex& v, bool uvs);
 
 }  // namespace fdtess
