@@ -6,6 +6,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <unordered_map>
 #include <utility>
 
 #include "commands.h"
@@ -19,6 +20,42 @@ namespace {
 
 using nlohmann::json;
 
+// The input's texture coordinates: whether it has any, and its UV seams, counted as the edges
+// with two faces whose corners give either end a different texture coordinate entry (the
+// soup's convention: different entries at a vertex make a seam).
+struct UvSummary {
+  bool present = false;
+  std::size_t seam_edges = 0;
+};
+
+UvSummary uv_summary(const PolygonSoup& soup) {
+  UvSummary summary;
+  if (soup.corner_uv.empty()) return summary;
+  summary.present = true;
+  struct Edge {
+    std::uint32_t uv_low, uv_high;  // the first face's entries at the lower and higher vertex
+    int faces;
+    bool seam;
+  };
+  std::unordered_map<std::uint64_t, Edge> edges;
+  for (std::size_t f = 0; f + 1 < soup.face_offsets.size(); ++f) {
+    const std::uint32_t first = soup.face_offsets[f], n = soup.face_offsets[f + 1] - first;
+    for (std::uint32_t k = 0; k < n; ++k) {
+      const std::uint32_t c = first + k, d = first + (k + 1) % n;
+      const std::uint32_t a = soup.face_vertices[c], b = soup.face_vertices[d];
+      const bool up = a < b;
+      const std::uint64_t key = (std::uint64_t{up ? a : b} << 32) | (up ? b : a);
+      const std::uint32_t low = soup.corner_uv[up ? c : d], high = soup.corner_uv[up ? d : c];
+      const auto [it, added] = edges.try_emplace(key, Edge{low, high, 1, false});
+      if (added) continue;
+      ++it->second.faces;
+      if (it->second.uv_low != low || it->second.uv_high != high) it->second.seam = true;
+    }
+  }
+  for (const auto& [key, e] : edges) summary.seam_edges += e.seam;
+  return summary;
+}
+
 template <class T>
 json or_null(const std::optional<T>& v) {
   return v ? json(*v) : json(nullptr);
@@ -30,7 +67,7 @@ json histogram_json(const std::map<std::size_t, std::size_t>& h) {
   return j;
 }
 
-json report_json(const std::string& input, const TopologyReport& r,
+json report_json(const std::string& input, const TopologyReport& r, const UvSummary& uv,
                  const std::optional<int>& depth) {
   json j;
   j["input"] = input;
@@ -48,6 +85,8 @@ json report_json(const std::string& input, const TopologyReport& r,
   j["boundary_interpolation"] = boundary_mode_name(r.boundary);
   j["extraordinary_vertices"] = or_null(r.extraordinary_vertices);
   j["interior_extraordinary_vertices"] = or_null(r.interior_extraordinary_vertices);
+  j["texture_coordinates"] = uv.present;
+  j["uv_seam_edges"] = uv.present ? json(uv.seam_edges) : json(nullptr);
   j["non_manifold"] = {
       {"found", r.problems},
       {"degenerate_faces", r.degenerate_faces},
@@ -88,7 +127,7 @@ std::string text_or(const std::optional<T>& v, const char* unset) {
 }
 
 void print_text(std::ostream& out, const std::string& input, const TopologyReport& r,
-                const std::optional<int>& depth) {
+                const UvSummary& uv, const std::optional<int>& depth) {
   auto row = [&](const char* name, const std::string& value) {
     out << "  " << std::left << std::setw(24) << name << value << "\n";
   };
@@ -110,6 +149,7 @@ void print_text(std::ostream& out, const std::string& input, const TopologyRepor
       r.extraordinary_vertices ? std::to_string(*r.extraordinary_vertices) + " (interior " +
                                      std::to_string(*r.interior_extraordinary_vertices) + ")"
                                : "- (not a manifold surface)");
+  row("texture coordinates", uv.present ? "yes, " + count_of(uv.seam_edges, "seam edge") : "none");
   if (r.problems.empty()) {
     row("non-manifold", "none");
   } else {
@@ -159,6 +199,7 @@ int run_info(const InfoOptions& options) {
   topology_options.boundary = options.boundary;
   topology_options.depth = options.depth;
 
+  const UvSummary uv = uv_summary(soup);
   const SoupTopology analysis = analyse_soup_topology(soup);
   TopologyReport report;
   if (analysis.manifold()) {
@@ -170,9 +211,9 @@ int run_info(const InfoOptions& options) {
 
   const std::string input = options.input == "-" ? "<stdin>" : options.input;
   if (options.json)
-    std::cout << report_json(input, report, options.depth).dump(2) << "\n";
+    std::cout << report_json(input, report, uv, options.depth).dump(2) << "\n";
   else
-    print_text(std::cout, input, report, options.depth);
+    print_text(std::cout, input, report, uv, options.depth);
   std::cout.flush();
   if (!std::cout) throw OutputError("cannot write to standard output");
   return static_cast<int>(ExitCode::kOk);

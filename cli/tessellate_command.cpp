@@ -57,7 +57,7 @@ std::uint64_t peak_rss_bytes() {
 }
 
 void print_stats(const ControlMesh& control, const Tessellator& tessellator, int depth,
-                 BoundaryMode boundary, const WriteResult& written, double seconds) {
+                 BoundaryMode boundary, UvMode uv, const WriteResult& written, double seconds) {
   TopologyOptions topology;
   topology.boundary = boundary;
   const TopologyReport report = report_topology(control, topology);
@@ -68,6 +68,8 @@ void print_stats(const ControlMesh& control, const Tessellator& tessellator, int
   j["patches_irregular"] = patches.irregular;
   j["extraordinary_vertices"] = report.extraordinary_vertices.value_or(0);
   j["depth"] = depth;
+  j["uv"] = tessellator.has_uvs();
+  j["uv_mode"] = uv_mode_name(uv);
   j["output_vertices"] = written.vertices;
   j["output_triangles"] = written.triangles;
   j["output_bytes"] = written.bytes;
@@ -121,6 +123,7 @@ int run_tessellate(const TessellateOptions& options) {
   tess.depth = options.depth;
   tess.boundary = boundary;
   tess.crease_method = options.crease_method;
+  tess.uv = options.uv;
   tess.normals = true;
   tess.threads = options.threads;
   const Tessellator tessellator(control, tess);
@@ -160,7 +163,7 @@ int run_tessellate(const TessellateOptions& options) {
   if (options.stats) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    print_stats(control, tessellator, options.depth, boundary, written, seconds);
+    print_stats(control, tessellator, options.depth, boundary, options.uv, written, seconds);
   }
   return static_cast<int>(ExitCode::kOk);
 }

@@ -7,6 +7,7 @@
 #include "draco_options.h"
 #include "io/polygon_soup.h"
 #include "subd/crease.h"
+#include "subd/uv_mode.h"
 #include "out/mesh_writer.h"
 #include "progress_bar.h"
 
@@ -25,6 +26,7 @@ struct TessellateOptions {
   int depth = kDefaultTessellateDepth;
   std::optional<BoundaryMode> boundary;  // unset: the file's tag, else edge-and-corner
   std::optional<CreaseMethod> crease_method;  // unset: the file's creasemethod tag, else uniform
+  UvMode uv = UvMode::kBoundaries;       // how texture coordinates are subdivided; kNone drops them
   bool triangles = false;                // OBJ and PLY: triangles instead of quads
   bool stats = false;                    // one JSON line on standard error at the end
   bool quiet = false;                    // no warnings

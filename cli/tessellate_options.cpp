@@ -3,6 +3,15 @@
 #include "tess/face_plan.h"
 
 namespace fdtess::cli {
+namespace {
+
+std::vector<std::string> uv_mode_names() {
+  std::vector<std::string> names;
+  for (UvMode m : kAllUvModes) names.push_back(uv_mode_name(m));
+  return names;
+}
+
+}  // namespace
 
 CLI::App& add_tessellate_options(CLI::App& app, TessellateFlags& flags) {
   TessellateOptions& o = flags.options;
@@ -29,6 +38,12 @@ CLI::App& add_tessellate_options(CLI::App& app, TessellateFlags& flags) {
                   "uniform)")
       ->check(CLI::IsMember({"uniform", "chaikin"}));
   group
+      .add_option("--uv", flags.uv,
+                  "How texture coordinates are subdivided: linear, boundaries (UV island borders "
+                  "linear, the rest smooth), corners-only, corners-plus1, corners-plus2, smooth; "
+                  "none writes none (default " + std::string(uv_mode_name(UvMode::kBoundaries)) + ")")
+      ->check(CLI::IsMember(uv_mode_names()));
+  group
       .add_option("--input-format", o.input_format,
                   "Read the input as this format instead of guessing from its name and content")
       ->check(CLI::IsMember({"obj", "gltf", "glb"}));
@@ -52,6 +67,7 @@ TessellateOptions resolve(const TessellateFlags& flags) {
         flags.boundary == "edge-only" ? BoundaryMode::kEdgeOnly : BoundaryMode::kEdgeAndCorner;
   if (!flags.crease_method.empty())
     options.crease_method = flags.crease_method == "chaikin" ? CreaseMethod::kChaikin : CreaseMethod::kUniform;
+  if (!flags.uv.empty()) options.uv = parse_uv_mode(flags.uv).value_or(UvMode::kBoundaries);
   return options;
 }
 

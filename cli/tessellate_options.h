@@ -17,14 +17,15 @@ struct TessellateFlags {
   TessellateOptions options;  // input, output and threads are the subcommand's own
   std::string boundary;       // "", "edge-only" or "edge-and-corner"
   std::string crease_method;  // "", "uniform" or "chaikin"
+  std::string uv;             // a name of uv_mode.h, "boundaries" unless given
 };
 
-// Adds -d, --format, --triangles, --boundary, --crease-method, --input-format, --allow-external-paths,
+// Adds -d, --format, --triangles, --boundary, --crease-method, --uv, --input-format, --allow-external-paths,
 // --max-output-bytes, --stats, -q and the Draco options (draco_options.h) to `app`, bound to `flags`, in an option group. Returns
 // the group: options added to it later are shared by both subcommands and passed on by batch.
 CLI::App& add_tessellate_options(CLI::App& app, TessellateFlags& flags);
 
-// flags.options with the boundary rule and the crease method parsed.
+// flags.options with the boundary rule, the crease method and the UV mode parsed.
 TessellateOptions resolve(const TessellateFlags& flags);
 
 // The options of `group` given on the command line, as arguments for `fdtess tessellate`:
