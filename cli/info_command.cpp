@@ -6,13 +6,13 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <unordered_map>
 #include <utility>
 
 #include "commands.h"
 #include "io/read_input.h"
 #include "mesh/control_mesh.h"
 #include "mesh/topology_report.h"
+#include "mesh/uv_mesh.h"
 #include "util/error.h"
 
 namespace fdtess::cli {
@@ -20,41 +20,12 @@ namespace {
 
 using nlohmann::json;
 
-// The input's texture coordinates: whether it has any, and its UV seams, counted as the edges
-// with two faces whose corners give either end a different texture coordinate entry (the
-// soup's convention: different entries at a vertex make a seam).
+// The input's texture coordinates: whether it has any, and its UV seam edges (those of
+// uv_mesh.h: different entries on the two sides), known only for a manifold input.
 struct UvSummary {
   bool present = false;
-  std::size_t seam_edges = 0;
+  std::optional<std::size_t> seam_edges;
 };
-
-UvSummary uv_summary(const PolygonSoup& soup) {
-  UvSummary summary;
-  if (soup.corner_uv.empty()) return summary;
-  summary.present = true;
-  struct Edge {
-    std::uint32_t uv_low, uv_high;  // the first face's entries at the lower and higher vertex
-    int faces;
-    bool seam;
-  };
-  std::unordered_map<std::uint64_t, Edge> edges;
-  for (std::size_t f = 0; f + 1 < soup.face_offsets.size(); ++f) {
-    const std::uint32_t first = soup.face_offsets[f], n = soup.face_offsets[f + 1] - first;
-    for (std::uint32_t k = 0; k < n; ++k) {
-      const std::uint32_t c = first + k, d = first + (k + 1) % n;
-      const std::uint32_t a = soup.face_vertices[c], b = soup.face_vertices[d];
-      const bool up = a < b;
-      const std::uint64_t key = (std::uint64_t{up ? a : b} << 32) | (up ? b : a);
-      const std::uint32_t low = soup.corner_uv[up ? c : d], high = soup.corner_uv[up ? d : c];
-      const auto [it, added] = edges.try_emplace(key, Edge{low, high, 1, false});
-      if (added) continue;
-      ++it->second.faces;
-      if (it->second.uv_low != low || it->second.uv_high != high) it->second.seam = true;
-    }
-  }
-  for (const auto& [key, e] : edges) summary.seam_edges += e.seam;
-  return summary;
-}
 
 template <class T>
 json or_null(const std::optional<T>& v) {
@@ -86,7 +57,7 @@ json report_json(const std::string& input, const TopologyReport& r, const UvSumm
   j["extraordinary_vertices"] = or_null(r.extraordinary_vertices);
   j["interior_extraordinary_vertices"] = or_null(r.interior_extraordinary_vertices);
   j["texture_coordinates"] = uv.present;
-  j["uv_seam_edges"] = uv.present ? json(uv.seam_edges) : json(nullptr);
+  j["uv_seam_edges"] = or_null(uv.seam_edges);
   j["non_manifold"] = {
       {"found", r.problems},
       {"degenerate_faces", r.degenerate_faces},
@@ -149,7 +120,9 @@ void print_text(std::ostream& out, const std::string& input, const TopologyRepor
       r.extraordinary_vertices ? std::to_string(*r.extraordinary_vertices) + " (interior " +
                                      std::to_string(*r.interior_extraordinary_vertices) + ")"
                                : "- (not a manifold surface)");
-  row("texture coordinates", uv.present ? "yes, " + count_of(uv.seam_edges, "seam edge") : "none");
+  row("texture coordinates", !uv.present    ? "none"
+                             : uv.seam_edges ? "yes, " + count_of(*uv.seam_edges, "seam edge")
+                                             : "yes");
   if (r.problems.empty()) {
     row("non-manifold", "none");
   } else {
@@ -199,12 +172,15 @@ int run_info(const InfoOptions& options) {
   topology_options.boundary = options.boundary;
   topology_options.depth = options.depth;
 
-  const UvSummary uv = uv_summary(soup);
+  UvSummary uv;
+  uv.present = !soup.corner_uv.empty();
   const SoupTopology analysis = analyse_soup_topology(soup);
   TopologyReport report;
   if (analysis.manifold()) {
     const ControlMesh mesh = build_control_mesh(std::move(soup));
     report = report_topology(mesh, topology_options);
+    if (uv.present)
+      uv.seam_edges = build_uv_mesh(mesh, UvMode::kBoundaries, report.boundary, false).seam_edges;
   } else {
     report = report_soup_topology(soup, analysis, topology_options);
   }

@@ -70,6 +70,7 @@ void print_stats(const ControlMesh& control, const Tessellator& tessellator, int
   j["depth"] = depth;
   j["uv"] = tessellator.has_uvs();
   j["uv_mode"] = uv_mode_name(uv);
+  j["uv_seam_edges"] = tessellator.uv_seam_edges();
   j["output_vertices"] = written.vertices;
   j["output_triangles"] = written.triangles;
   j["output_bytes"] = written.bytes;

@@ -227,23 +227,31 @@ std::array<std::uint32_t, 3> bits(const Vec3f& p) {
   return b;
 }
 
-// The seams of a mesh as written: vertices that share their position bits. Each such group
-// must be the sides of a seam, so its texture coordinates differ pairwise; returns the number
-// of vertices beyond one per position.
-std::size_t seam_duplicates(const UvMesh& m) {
+// The seams of a mesh as written: vertices that share their position bits, the sides of a
+// seam. Their texture coordinates differ, except where one UV value's faces at a control
+// vertex form separate runs (a vertex per run, uv_mesh.h): a few groups at most.
+struct SeamGroups {
+  std::size_t extra = 0;          // vertices beyond one per position
+  std::size_t groups = 0;         // positions held by more than one vertex
+  std::size_t repeating_uv = 0;   // of those, groups where two vertices have one UV
+};
+
+SeamGroups seam_groups(const UvMesh& m) {
   std::map<std::array<std::uint32_t, 3>, std::vector<std::size_t>> at;
   for (std::size_t k = 0; k < m.positions.size(); ++k) at[bits(m.positions[k])].push_back(k);
-  std::size_t extra = 0;
+  SeamGroups g;
   for (const auto& [p, ks] : at) {
-    extra += ks.size() - 1;
+    if (ks.size() == 1) continue;
+    g.extra += ks.size() - 1;
+    ++g.groups;
     std::set<std::pair<float, float>> distinct;
     for (std::size_t k : ks) distinct.insert({m.uvs[k][0], m.uvs[k][1]});
-    EXPECT_EQ(distinct.size(), ks.size()) << "two vertices at one position with one UV";
+    g.repeating_uv += distinct.size() < ks.size();
   }
-  return extra;
+  return g;
 }
 
-// ---- Without the tessellator's texture coordinates: the writers' own parts. ----
+// ---- The writers' own parts, on made-up data. ----
 
 TEST(UvVertex, GltfGetsOneMinusVInDoubleAndObjTheValueItself) {
   const Vec3r p{1, 2, 3}, n{0, 0, 1};
@@ -380,7 +388,7 @@ TEST(UvOutput, AMeshWithoutUvsWritesNone) {
   EXPECT_EQ(ply.properties, (std::vector<std::string>{"x", "y", "z", "nx", "ny", "nz"}));
 }
 
-// ---- With the tessellator's texture coordinates. ----
+// ---- Tessellations with texture coordinates. ----
 
 // spot.obj (Keenan Crane's cow): a closed mesh with UV seams.
 struct SeamedCase {
@@ -403,13 +411,9 @@ struct SeamedCase {
   }
 };
 
-#define REQUIRE_UVS(t)                                                                       \
-  if (!(t).has_uvs()) GTEST_SKIP() << "the tessellator gives no texture coordinates for this " \
-                                      "mesh"
-
 TEST(UvOutput, GlbHasATexcoordPerVertexAndASideOfEverySeamAndIsValid) {
   const SeamedCase c;
-  REQUIRE_UVS(c.tessellator);
+  ASSERT_TRUE(c.tessellator.has_uvs());
   TempDir dir;
   const WriteResult r = write(c.tessellator, dir / "spot.glb", OutputFormat::kGlb);
   EXPECT_EQ(fs::file_size(dir / "spot.glb"), predicted_glb_bytes(c.tessellator)) << "exact";
@@ -418,16 +422,36 @@ TEST(UvOutput, GlbHasATexcoordPerVertexAndASideOfEverySeamAndIsValid) {
   ASSERT_EQ(m.uvs.size(), m.positions.size());
   EXPECT_EQ(m.positions.size(), c.welded_vertices());
   EXPECT_GT(c.welded_vertices(), c.unseamed_vertices()) << "spot has seams";
-  EXPECT_EQ(seam_duplicates(m), c.welded_vertices() - c.unseamed_vertices())
+  const SeamGroups seams = seam_groups(m);
+  EXPECT_EQ(seams.extra, c.welded_vertices() - c.unseamed_vertices())
       << "a seam vertex per side, nothing else at one position";
+  EXPECT_GT(seams.groups, 0u);
+  EXPECT_LE(seams.repeating_uv, c.mesh.soup.positions.size()) << "only at control vertices";
+  EXPECT_LT(10 * seams.repeating_uv, seams.groups);
   const auto [code, report] = validate(dir / "spot.glb");
   EXPECT_EQ(code, 0) << report;
   EXPECT_NE(report.find("errors 0"), std::string::npos) << report;
 }
 
-TEST(UvOutput, GltfPartsAndDataUrisCarryTexcoordsAndAreValid) {
+TEST(UvOutput, EveryModeGivesAValidGlbWithATexcoordPerVertex) {
+  TempDir dir;
+  for (UvMode mode : kAllUvModes) {
+    if (mode == UvMode::kNone) continue;
+    SCOPED_TRACE(uv_mode_name(mode));
+    const SeamedCase c(mode);
+    ASSERT_TRUE(c.tessellator.has_uvs());
+    write(c.tessellator, dir / "a.glb", OutputFormat::kGlb);
+    const UvMesh m = read_gltf_uvs(dir / "a.glb");
+    EXPECT_EQ(m.uvs.size(), c.welded_vertices());
+    EXPECT_EQ(seam_groups(m).extra, c.welded_vertices() - c.unseamed_vertices());
+    const auto [code, report] = validate(dir / "a.glb");
+    EXPECT_EQ(code, 0) << report;
+  }
+}
+
+TEST(UvOutput, GltfPartsCarryTexcoordsAndAreValid) {
   const SeamedCase c;
-  REQUIRE_UVS(c.tessellator);
+  ASSERT_TRUE(c.tessellator.has_uvs());
   TempDir dir;
   WriteOptions o;
   o.path = (dir / "spot.gltf").string();
@@ -444,7 +468,7 @@ TEST(UvOutput, GltfPartsAndDataUrisCarryTexcoordsAndAreValid) {
 
 TEST(UvOutput, ObjAndPlyHaveOneUvPerVertexAndGltfOneMinusV) {
   const SeamedCase c;
-  REQUIRE_UVS(c.tessellator);
+  ASSERT_TRUE(c.tessellator.has_uvs());
   TempDir dir;
   write(c.tessellator, dir / "a.obj", OutputFormat::kObj);
   write(c.tessellator, dir / "a.ply", OutputFormat::kPly);
@@ -459,7 +483,7 @@ TEST(UvOutput, ObjAndPlyHaveOneUvPerVertexAndGltfOneMinusV) {
   EXPECT_EQ(obj.corners_as_expected, obj.corners) << "corners a/a/a";
   ASSERT_EQ(ply.mesh.positions.size(), obj.mesh.positions.size());
   ASSERT_EQ(glb.positions.size(), obj.mesh.positions.size());
-  EXPECT_EQ(seam_duplicates(ply.mesh), c.welded_vertices() - c.unseamed_vertices());
+  EXPECT_EQ(seam_groups(ply.mesh).extra, c.welded_vertices() - c.unseamed_vertices());
   for (std::size_t k = 0; k < obj.mesh.positions.size(); ++k) {
     // The shortest text of a float reads back as the float: OBJ and PLY agree bit for bit.
     ASSERT_EQ(obj.mesh.uvs[k], ply.mesh.uvs[k]) << k;
@@ -477,7 +501,7 @@ TEST(UvOutput, ObjAndPlyHaveOneUvPerVertexAndGltfOneMinusV) {
 
 TEST(UvOutput, DracoTexcoordsDecodeWithinHalfAStepInEveryChunk) {
   const SeamedCase c;
-  REQUIRE_UVS(c.tessellator);
+  ASSERT_TRUE(c.tessellator.has_uvs());
   TempDir dir;
   write(c.tessellator, dir / "plain.glb", OutputFormat::kGlb);
   DracoOptions d;
@@ -496,8 +520,9 @@ TEST(UvOutput, DracoTexcoordsDecodeWithinHalfAStepInEveryChunk) {
     b.add(std::span(&v, 1));
   }
   const DracoGrid grid = draco_grid(b);
-  const double position_half = grid.range / ((1 << d.position_bits) - 1) / 2 * 1.001;
-  const double uv_half = grid.uv_range / ((1 << d.uv_bits) - 1) / 2 * 1.001 + 1e-7;
+  // Half a step of each grid, and the float rounding of Draco's dequantization.
+  const double position_half = grid.range / ((1 << d.position_bits) - 1) / 2 + 1e-6;
+  const double uv_half = grid.uv_range / ((1 << d.uv_bits) - 1) / 2 + 1e-6;
   // Match each decoded point to the plain vertices at its quantized position (the sides of a
   // seam share it): one of them has a texture coordinate within half a step.
   std::map<std::array<std::int64_t, 3>, std::vector<std::size_t>> cells;
@@ -534,7 +559,7 @@ TEST(UvOutput, DracoTexcoordsDecodeWithinHalfAStepInEveryChunk) {
 
 TEST(UvOutput, BytesAreTheSameForEveryThreadCount) {
   const SeamedCase one(UvMode::kBoundaries, 1), two(UvMode::kBoundaries, 2);
-  REQUIRE_UVS(one.tessellator);
+  ASSERT_TRUE(one.tessellator.has_uvs());
   TempDir dir;
   for (OutputFormat f : {OutputFormat::kGlb, OutputFormat::kObj, OutputFormat::kPly}) {
     const std::string ext = output_format_name(f);
@@ -600,8 +625,44 @@ TEST_F(UvCli, SpotWritesTexcoordsByDefault) {
   const CliRun r = fdtess("tessellate " + spot + " -d 1 -o a.obj --stats");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json stats = nlohmann::json::parse(testing::lines_of(r.err).back());
-  if (stats["uv"] != true) GTEST_SKIP() << "the tessellator gives no texture coordinates yet";
+  EXPECT_EQ(stats["uv"], true);
+  EXPECT_EQ(stats["uv_mode"], "boundaries");
+  EXPECT_GT(stats["uv_seam_edges"].get<int>(), 0);
   EXPECT_NE(slurp(file("a.obj")).find("\nvt "), std::string::npos);
+}
+
+// To a pipe: .gltf with data URIs after a bounds pass, Draco through its spill file.
+TEST_F(UvCli, PipedGltfAndDracoWithTexcoordsAreValid) {
+  const std::string spot = testing::source_word("data/spot.obj");
+  for (const char* options : {"--format gltf", "--draco", "--draco --format gltf"}) {
+    SCOPED_TRACE(options);
+    const CliRun r = sh(testing::fdtess_word() + " tessellate " + spot + " -d 2 -o - " + options + " > out");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const bool glb = std::string(options).find("gltf") == std::string::npos;
+    fs::rename(file("out"), file(glb ? "out.glb" : "out.gltf"));
+    const fs::path path = file(glb ? "out.glb" : "out.gltf");
+    EXPECT_NE(slurp(path).find("TEXCOORD_0"), std::string::npos);
+    const auto [code, report] = validate(path);
+    EXPECT_EQ(code, 0) << report;
+    EXPECT_NE(report.find("errors 0"), std::string::npos) << report;
+    fs::remove(path);
+  }
+}
+
+TEST_F(UvCli, InfoCountsTheSeamEdgesTheTessellatorCuts) {
+  const std::string spot = testing::source_word("data/spot.obj");
+  const CliRun info = fdtess("info --json " + spot);
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const nlohmann::json j = nlohmann::json::parse(info.out);
+  EXPECT_EQ(j["texture_coordinates"], true);
+  const CliRun run = fdtess("tessellate " + spot + " -d 1 -o a.glb --stats");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json stats = nlohmann::json::parse(testing::lines_of(run.err).back());
+  EXPECT_EQ(j["uv_seam_edges"], stats["uv_seam_edges"]);
+  const CliRun cube = fdtess("info --json " + testing::source_word("data/cube.obj"));
+  const nlohmann::json c = nlohmann::json::parse(cube.out);
+  EXPECT_EQ(c["texture_coordinates"], false);
+  EXPECT_TRUE(c["uv_seam_edges"].is_null());
 }
 
 }  // namespace
