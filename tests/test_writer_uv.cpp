@@ -18,6 +18,8 @@
 
 #include "io/tinygltf_config.h"
 
+#include "io/obj_reader.h"
+#include "io/read_input.h"
 #include "out/draco_encode.h"
 #include "out/lattice_numbering.h"
 #include "out/mesh_writer.h"
@@ -68,6 +70,9 @@ struct UvMesh {
 // A .glb or .gltf through tinygltf, all primitives appended; TEXCOORD_0 as stored (v down).
 UvMesh read_gltf_uvs(const fs::path& file) {
   tinygltf::TinyGLTF loader;
+  loader.SetImageLoader([](tinygltf::Image*, int, std::string*, std::string*, int, int,
+                           const unsigned char*, int, void*) { return true; },  // not needed
+                        nullptr);
   tinygltf::Model m;
   std::string err, warn;
   const bool ok = file.extension() == ".glb"
@@ -555,6 +560,79 @@ TEST(UvOutput, DracoTexcoordsDecodeWithinHalfAStepInEveryChunk) {
   const auto [code, report] = validate(dir / "draco.glb");
   EXPECT_EQ(code, 0) << report;
   EXPECT_NE(report.find("errors 0"), std::string::npos) << report;
+}
+
+// data/cube.obj with each face on a UV square of its own, side by side: every edge a seam.
+ControlMesh cube_of_islands() {
+  std::ostringstream text;
+  text << "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\n"
+          "v -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n";
+  const int faces[6][4] = {{1, 4, 3, 2}, {5, 6, 7, 8}, {1, 2, 6, 5},
+                           {3, 4, 8, 7}, {1, 5, 8, 4}, {2, 3, 7, 6}};
+  for (int f = 0; f < 6; ++f) {
+    for (int k = 0; k < 4; ++k) text << "vt " << f + (k == 1 || k == 2) << " " << (k >= 2) << "\n";
+    text << "f";
+    for (int k = 0; k < 4; ++k) text << " " << faces[f][k] << "/" << 4 * f + k + 1;
+    text << "\n";
+  }
+  std::istringstream in(text.str());
+  return build_control_mesh(read_obj(in, "islands.obj"));
+}
+
+// Draco chunks that are bands of rows of one face take their border samples from the owner
+// face of the welding mesh: with every edge a seam, each face owns its whole lattice.
+TEST(UvOutput, DracoBandsOfACubeOfIslandsKeepEveryFaceWhole) {
+  const ControlMesh cube = cube_of_islands();
+  TessellationOptions o;
+  o.depth = 4;
+  o.uv = UvMode::kLinear;
+  const Tessellator t(cube, o);
+  ASSERT_TRUE(t.has_uvs());
+  const int n = t.lattice_size();
+  const std::uint64_t per_face = std::uint64_t(n + 1) * (n + 1);
+  EXPECT_EQ(LatticeNumbering(t.welding_mesh(), n).vertex_count(), 6 * per_face);
+  TempDir dir;
+  write(t, dir / "plain.glb", OutputFormat::kGlb);
+  const UvMesh plain = read_gltf_uvs(dir / "plain.glb");
+  ASSERT_EQ(plain.positions.size(), 6 * per_face);
+  const SeamGroups seams = seam_groups(plain);
+  EXPECT_EQ(seams.extra, 6 * per_face - LatticeNumbering(t.quad_mesh(), n).vertex_count());
+  EXPECT_EQ(seams.repeating_uv, 0u);
+  DracoOptions d;
+  d.chunk_vertices = 4 * (n + 1);  // bands of 3 rows
+  write(t, dir / "draco.glb", OutputFormat::kGlb, d);
+  const DracoUvs draco = read_draco_glb(dir / "draco.glb");
+  EXPECT_TRUE(draco.every_chunk_has_uvs);
+  EXPECT_GT(draco.json["meshes"][0]["primitives"].size(), 6u);
+  // Linear UVs on the unit squares: each decoded (u, 1 - v) is within half a step of a lattice
+  // point's, u = face + i / n and v = j / n.
+  const double half = 6.0 / ((1 << d.uv_bits) - 1) / 2 + 1e-6;
+  for (const Vec2f& uv : draco.mesh.uvs) {
+    const double u = uv[0] * n, v = (1 - double(uv[1])) * n;
+    EXPECT_LE(std::abs(u - std::round(u)) / n, half) << uv[0];
+    EXPECT_LE(std::abs(v - std::round(v)) / n, half) << uv[1];
+  }
+  const auto [code, report] = validate(dir / "draco.glb");
+  EXPECT_EQ(code, 0) << report;
+}
+
+// glTF in, glTF out: the reader's 1 - v and the writer's 1 - v cancel exactly, so where linear
+// UVs keep the input's values (the control mesh's corners) the output has the input's floats.
+TEST(UvOutput, GltfTexcoordsComeBackBitForBitThroughLinearMode) {
+  const fs::path input = source_path("tests/data/io/gltf/BoxTextured.glb");
+  const std::vector<Vec2f> in = read_gltf_uvs(input).uvs;  // the file's floats
+  ASSERT_FALSE(in.empty());
+  const ControlMesh box = build_control_mesh(read_input(input.string(), std::nullopt));
+  TessellationOptions o;
+  o.depth = 1;
+  o.uv = UvMode::kLinear;
+  const Tessellator t(box, o);
+  ASSERT_TRUE(t.has_uvs());
+  TempDir dir;
+  write(t, dir / "box.glb", OutputFormat::kGlb);
+  std::set<std::pair<float, float>> out;
+  for (const Vec2f& uv : read_gltf_uvs(dir / "box.glb").uvs) out.insert({uv[0], uv[1]});
+  for (const Vec2f& uv : in) EXPECT_TRUE(out.count({uv[0], uv[1]})) << uv[0] << " " << uv[1];
 }
 
 TEST(UvOutput, BytesAreTheSameForEveryThreadCount) {

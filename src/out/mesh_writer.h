@@ -1,7 +1,9 @@
 #pragma once
 // Writing a tessellation: the samples the tessellator emits go straight to the output, welded
-// by the lattice numbering (out/lattice_numbering.h), so that nothing proportional to the output
-// is held in memory. Each format's writer has its own file; this header is what callers use.
+// by the lattice numbering (out/lattice_numbering.h) of Tessellator::welding_mesh() (so that,
+// with texture coordinates, a sample on a UV seam is a vertex per side), and nothing
+// proportional to the output is held in memory. Each format's writer has its own file; this
+// header is what callers use.
 //
 // Every writer makes two streaming passes over the topology: the vertex pass runs the
 // tessellator and writes each sample once, by its owner, in index order; the index pass writes
