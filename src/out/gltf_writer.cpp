@@ -33,7 +33,7 @@ std::uint64_t pad4(std::uint64_t n) { return (n + 3) & ~std::uint64_t{3}; }
 
 // One primitive: a range of faces welded by itself, with its two buffer views in one buffer.
 // Accessors: POSITION, NORMAL, the indices, then TEXCOORD_0 when there are texture coordinates
-// (interleaved after the normal, stride 32), so that an output without them is as before.
+// (interleaved after the normal, stride 32), so that without them the numbering is 3 a part.
 struct Part {
   FaceRange faces;
   std::uint64_t vertices = 0, indices = 0;
