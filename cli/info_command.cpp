@@ -12,12 +12,20 @@
 #include "io/read_input.h"
 #include "mesh/control_mesh.h"
 #include "mesh/topology_report.h"
+#include "mesh/uv_mesh.h"
 #include "util/error.h"
 
 namespace fdtess::cli {
 namespace {
 
 using nlohmann::json;
+
+// The input's texture coordinates: whether it has any, and its UV seam edges (those of
+// uv_mesh.h: different entries on the two sides), known only for a manifold input.
+struct UvSummary {
+  bool present = false;
+  std::optional<std::size_t> seam_edges;
+};
 
 template <class T>
 json or_null(const std::optional<T>& v) {
@@ -30,7 +38,7 @@ json histogram_json(const std::map<std::size_t, std::size_t>& h) {
   return j;
 }
 
-json report_json(const std::string& input, const TopologyReport& r,
+json report_json(const std::string& input, const TopologyReport& r, const UvSummary& uv,
                  const std::optional<int>& depth) {
   json j;
   j["input"] = input;
@@ -48,6 +56,8 @@ json report_json(const std::string& input, const TopologyReport& r,
   j["boundary_interpolation"] = boundary_mode_name(r.boundary);
   j["extraordinary_vertices"] = or_null(r.extraordinary_vertices);
   j["interior_extraordinary_vertices"] = or_null(r.interior_extraordinary_vertices);
+  j["texture_coordinates"] = uv.present;
+  j["uv_seam_edges"] = or_null(uv.seam_edges);
   j["non_manifold"] = {
       {"found", r.problems},
       {"degenerate_faces", r.degenerate_faces},
@@ -88,7 +98,7 @@ std::string text_or(const std::optional<T>& v, const char* unset) {
 }
 
 void print_text(std::ostream& out, const std::string& input, const TopologyReport& r,
-                const std::optional<int>& depth) {
+                const UvSummary& uv, const std::optional<int>& depth) {
   auto row = [&](const char* name, const std::string& value) {
     out << "  " << std::left << std::setw(24) << name << value << "\n";
   };
@@ -110,6 +120,9 @@ void print_text(std::ostream& out, const std::string& input, const TopologyRepor
       r.extraordinary_vertices ? std::to_string(*r.extraordinary_vertices) + " (interior " +
                                      std::to_string(*r.interior_extraordinary_vertices) + ")"
                                : "- (not a manifold surface)");
+  row("texture coordinates", !uv.present    ? "none"
+                             : uv.seam_edges ? "yes, " + count_of(*uv.seam_edges, "seam edge")
+                                             : "yes");
   if (r.problems.empty()) {
     row("non-manifold", "none");
   } else {
@@ -159,20 +172,24 @@ int run_info(const InfoOptions& options) {
   topology_options.boundary = options.boundary;
   topology_options.depth = options.depth;
 
+  UvSummary uv;
+  uv.present = !soup.corner_uv.empty();
   const SoupTopology analysis = analyse_soup_topology(soup);
   TopologyReport report;
   if (analysis.manifold()) {
     const ControlMesh mesh = build_control_mesh(std::move(soup));
     report = report_topology(mesh, topology_options);
+    if (uv.present)
+      uv.seam_edges = build_uv_mesh(mesh, UvMode::kBoundaries, report.boundary, false).seam_edges;
   } else {
     report = report_soup_topology(soup, analysis, topology_options);
   }
 
   const std::string input = options.input == "-" ? "<stdin>" : options.input;
   if (options.json)
-    std::cout << report_json(input, report, options.depth).dump(2) << "\n";
+    std::cout << report_json(input, report, uv, options.depth).dump(2) << "\n";
   else
-    print_text(std::cout, input, report, options.depth);
+    print_text(std::cout, input, report, uv, options.depth);
   std::cout.flush();
   if (!std::cout) throw OutputError("cannot write to standard output");
   return static_cast<int>(ExitCode::kOk);
