@@ -17,6 +17,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <string>
 
 #include "osd_reference.h"
@@ -105,6 +106,14 @@ Errors compare(const ControlMesh& control, const OsdReference& ref, UvMode mode,
   return e;
 }
 
+// Depths 1-6. The sanitizer build runs the same comparisons to depth 4 only: it checks memory
+// safety, and at its speed depth 6 in six modes would take minutes.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kLastDepth = 4;
+#else
+constexpr int kLastDepth = 6;
+#endif
+
 class UvsVsOsd : public ::testing::TestWithParam<UvMode> {};
 
 TEST_P(UvsVsOsd, EveryTexturedShapeAtDepthsOneToSix) {
@@ -114,20 +123,24 @@ TEST_P(UvsVsOsd, EveryTexturedShapeAtDepthsOneToSix) {
     const ControlMesh control = build_control_mesh(read_obj_file(path));
     Errors worst;
     const int decay = decay_levels(control.soup);
-    const int first_depth = has_interior_valence2(control) ? std::max(1, decay) : 1;
-    // Keep each run to about 32k quads, so that the suite stays quick: small shapes go to
-    // depth 6, large ones stop earlier (every shape reaches depth 3).
-    int last_depth = std::max(3, first_depth);
-    while (last_depth < 6 && control.soup.faces() << (2 * (last_depth + 1)) <= (std::size_t{1} << 15)) ++last_depth;
-    // One reference serves every depth: a depth-r sample (i, j) is its sample (i, j) * 2^(R-r).
     OsdReference::Options ro;
-    ro.depth = std::max(last_depth, decay);
     ro.boundary = control.soup.boundary_tag.value_or(BoundaryMode::kEdgeAndCorner);
     ro.with_creases = true;
     ro.uv = GetParam();
-    const OsdReference ref(control.soup, ro);
-    for (int depth = first_depth; depth <= last_depth; ++depth) {
-      const Errors e = compare(control, ref, GetParam(), depth);
+    const bool level_dependent = has_interior_valence2(control);
+    // One reference serves every depth (a depth-r sample (i, j) is its sample (i, j) * 2^(R-r)),
+    // except where Sdc's answer depends on the level: then one per depth, at that depth.
+    std::unique_ptr<OsdReference> ref;
+    if (!level_dependent) {
+      ro.depth = std::max(kLastDepth, decay);
+      ref = std::make_unique<OsdReference>(control.soup, ro);
+    }
+    for (int depth = level_dependent ? std::max(1, decay) : 1; depth <= kLastDepth; ++depth) {
+      if (level_dependent) {
+        ro.depth = depth;
+        ref = std::make_unique<OsdReference>(control.soup, ro);
+      }
+      const Errors e = compare(control, *ref, GetParam(), depth);
       EXPECT_LE(e.uv, 1e-6) << path << " depth " << depth;
       EXPECT_LE(e.position, 1e-6) << path << " depth " << depth;
       worst.uv = std::max(worst.uv, e.uv);
