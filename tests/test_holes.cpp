@@ -113,5 +113,20 @@ TEST_F(HoleOutput, AnObjHasNoQuadOfAHoleAndNoUnusedVertex) {
   }
 }
 
+// Every writer and thread count leaves holes out the same way, and the glTF is valid.
+TEST_F(HoleOutput, EveryFormatOnTwoThreadsAndTheGltfIsValid) {
+  for (const char* shape : kHoleShapes) {
+    for (const char* out : {"out.glb", "out.gltf", "out.obj", "out.ply", "draco.glb"}) {
+      const std::string draco = std::string(out) == "draco.glb" ? " --draco" : "";
+      const CliRun r = sh(fdtess_word() + " tessellate " + source_word(shape) + " -o " + out + " -d 3 -j 2" + draco);
+      ASSERT_EQ(r.exit_code, 0) << shape << " " << out << ": " << r.err;
+    }
+    for (const char* out : {"out.glb", "out.gltf", "draco.glb"}) {
+      const CliRun v = sh("node " + source_word("tests/validator/validate.js") + " " + out);
+      EXPECT_NE((v.out + v.err).find("errors 0"), std::string::npos) << shape << " " << out << v.out << v.err;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace fdtess::testing

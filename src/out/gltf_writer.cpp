@@ -257,6 +257,11 @@ void write_indices_in_parallel(const LatticeNumbering& numbering, int index_byte
         block.faces_begun = 0;
         std::size_t rows = 0;
         while (face < numbering.range().last && rows < rows_per_block) {
+          if (numbering.is_hole(face)) {  // no quads, but a face of the count all the same
+            ++block.faces_begun;
+            ++face;
+            continue;
+          }
           const int take = static_cast<int>(std::min<std::size_t>(rows_per_block - rows, static_cast<std::size_t>(n - row)));
           block.rows.push_back({face, row, row + take});
           if (row == 0) ++block.faces_begun;
@@ -267,7 +272,7 @@ void write_indices_in_parallel(const LatticeNumbering& numbering, int index_byte
             ++face;
           }
         }
-        return !block.rows.empty();
+        return !block.rows.empty() || block.faces_begun > 0;
       },
       [&](IndexBlock& block) {
         block.below.resize(static_cast<std::size_t>(n) + 1);
