@@ -16,6 +16,9 @@ constexpr std::uint64_t kBytesPerVertex = 96;
 // One Catmull-Clark step first: the quad mesh has one quad per input corner (measured on a
 // triangulated cube-sphere: about 60 bytes a corner more than an all-quad input).
 constexpr std::uint64_t kBytesPerRefinedCorner = 80;
+// Texture coordinates: the UV mesh (uv_mesh.h) and its quad mesh, a second copy of the
+// topology (measured on the 200k-quad cube-sphere with a UV per vertex: 80 bytes a corner).
+constexpr std::uint64_t kBytesPerUvCorner = 80;
 // A glTF file is held whole, then parsed into buffers of about its size, while the soup is
 // built from them.
 constexpr std::uint64_t kWholeFileCopies = 3;
@@ -31,6 +34,7 @@ MemoryEstimateInput memory_estimate_input(const PolygonSoup& soup, int threads) 
   in.faces = soup.faces();
   in.corners = soup.face_vertices.size();
   for (std::size_t f = 0; f < soup.faces() && !in.refined; ++f) in.refined = soup.face_size(f) != 4;
+  in.uvs = !soup.corner_uv.empty();
   in.threads = threads;
   return in;
 }
@@ -38,6 +42,7 @@ MemoryEstimateInput memory_estimate_input(const PolygonSoup& soup, int threads) 
 std::uint64_t predicted_peak_bytes(const MemoryEstimateInput& in) {
   std::uint64_t bytes = kProcessBytes + kBytesPerCorner * in.corners + kBytesPerVertex * in.vertices;
   if (in.refined) bytes += kBytesPerRefinedCorner * in.corners;
+  if (in.uvs) bytes += kBytesPerUvCorner * in.corners;
   bytes += kWholeFileCopies * in.whole_file_bytes;
   bytes += kBytesPerExtraThread * static_cast<std::uint64_t>(std::max(in.threads, 1) - 1);
   return bytes;

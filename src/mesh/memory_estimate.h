@@ -16,6 +16,7 @@ struct MemoryEstimateInput {
   std::uint64_t corners = 0;            // face corners, summed over faces
   std::uint64_t whole_file_bytes = 0;   // an input read whole into memory (glTF); 0 for OBJ
   bool refined = false;                 // a non-quad face makes one global Catmull-Clark step
+  bool uvs = false;                     // texture coordinates: the UV mesh is built too
   int threads = 1;
 };
 
