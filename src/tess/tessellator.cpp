@@ -39,7 +39,7 @@ class UvRows {
   Vec2r at(int i, int j) {
     if (!worker_) {
       const auto& c = (*linear_)[face_];
-      const double s = double(i) / n_, t = double(j) / n_;
+      const double s = i * inv_n_, t = j * inv_n_;  // exact: n is a power of two
       const double w0 = (1 - s) * (1 - t), w1 = s * (1 - t), w2 = s * t, w3 = (1 - s) * t;
       return {w0 * c[0].x + w1 * c[1].x + w2 * c[2].x + w3 * c[3].x,
               w0 * c[0].y + w1 * c[1].y + w2 * c[2].y + w3 * c[3].y};
@@ -69,6 +69,7 @@ class UvRows {
 
   const std::vector<std::array<Vec2r, 4>>* linear_;
   int n_;
+  double inv_n_ = 1.0 / n_;
   std::unique_ptr<TessellationWorker> worker_;
   int band_rows_ = 1;
   std::vector<Vec2r> rows_;
