@@ -13,6 +13,8 @@
 #include "mesh/control_mesh.h"
 #include "mesh/topology_report.h"
 #include "mesh/uv_mesh.h"
+#include "out/lattice_numbering.h"
+#include "tess/tessellator.h"
 #include "util/error.h"
 
 namespace fdtess::cli {
@@ -162,6 +164,19 @@ std::optional<InputFormat> forced_format(const std::string& name) {
   return parse_input_format(name);
 }
 
+// The output counts exactly as `tessellate` writes them (with its default options) when the
+// topology's formula does not know them: a UV seam's samples are written once per side and a
+// hole's faces not at all.
+void count_as_written(const ControlMesh& mesh, TopologyReport& report) {
+  TessellationOptions o;
+  o.depth = report.output->depth;
+  o.boundary = report.boundary;
+  const Tessellator tessellator(mesh, o);
+  const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size());
+  report.output->vertices = numbering.vertex_count();
+  report.output->triangles = numbering.triangle_count();
+}
+
 }  // namespace
 
 int run_info(const InfoOptions& options) {
@@ -181,6 +196,7 @@ int run_info(const InfoOptions& options) {
     report = report_topology(mesh, topology_options);
     if (uv.present)
       uv.seam_edges = build_uv_mesh(mesh, UvMode::kBoundaries, report.boundary, false).seam_edges;
+    if (report.output && (uv.present || !mesh.soup.holes.empty())) count_as_written(mesh, report);
   } else {
     report = report_soup_topology(soup, analysis, topology_options);
   }

@@ -113,6 +113,23 @@ TEST_F(HoleOutput, AnObjHasNoQuadOfAHoleAndNoUnusedVertex) {
   }
 }
 
+// `fdtess info -d` counts what `tessellate` writes: holes left out, seams once per side.
+TEST_F(HoleOutput, InfoCountsWhatTessellateWrites) {
+  for (const char* shape : {kHoleShapes[0], kHoleShapes[1], "data/spot.obj"}) {
+    const CliRun info = sh(fdtess_word() + " info --json -d 2 " + source_word(shape));
+    const CliRun run = sh(fdtess_word() + " tessellate " + source_word(shape) + " -o out.glb -d 2 --stats");
+    ASSERT_EQ(info.exit_code, 0) << info.err;
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    auto number = [](const std::string& text, const std::string& key) {
+      const auto at = text.find("\"" + key + "\":");
+      EXPECT_NE(at, std::string::npos) << key << " in " << text;
+      return at == std::string::npos ? 0ull : std::stoull(text.substr(text.find(':', at) + 1));
+    };
+    EXPECT_EQ(number(info.out, "output_vertices"), number(run.err, "output_vertices")) << shape;
+    EXPECT_EQ(number(info.out, "output_triangles"), number(run.err, "output_triangles")) << shape;
+  }
+}
+
 // Every writer and thread count leaves holes out the same way, and the glTF is valid.
 TEST_F(HoleOutput, EveryFormatOnTwoThreadsAndTheGltfIsValid) {
   for (const char* shape : kHoleShapes) {
