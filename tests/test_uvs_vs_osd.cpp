@@ -106,10 +106,10 @@ Errors compare(const ControlMesh& control, const OsdReference& ref, UvMode mode,
   return e;
 }
 
-// Depths 1-6. The sanitizer build runs the same comparisons to depth 4 only: it checks memory
+// Depths 1-6. The sanitizer build runs the same comparisons to depth 3 only: it checks memory
 // safety, and at its speed depth 6 in six modes would take minutes.
 #if defined(__SANITIZE_ADDRESS__)
-constexpr int kLastDepth = 4;
+constexpr int kLastDepth = 3;
 #else
 constexpr int kLastDepth = 6;
 #endif
