@@ -14,8 +14,9 @@ target_link_libraries(osd_uniform PRIVATE ${OSD_CPU_LIBRARY})
 add_executable(draco_bench draco_bench.cpp)
 target_link_libraries(draco_bench PRIVATE fdtess_core)
 
-# The tessellator alone against OpenSubdiv Bfr and Far, side by side in one run (Google
-# Benchmark); bench/instructions.sh counts its instructions per sample under callgrind.
+# The tessellator alone against OpenSubdiv Bfr and Far and CGAL's Catmull-Clark, side by side in
+# one run (Google Benchmark; CGAL is header-only, on fdtess_core's include path);
+# bench/instructions.sh counts its instructions per sample under callgrind, bench/plot.sh plots it.
 find_package(benchmark REQUIRED)
 add_executable(tessellate tessellate.cpp)
 target_include_directories(tessellate SYSTEM PRIVATE ${OSD_INCLUDE_DIR})

@@ -16,6 +16,9 @@
 //              tangents: everything a uniform-refinement tessellation does per run.
 //   FarPrimvar the same with the topology refined once, outside the timed loop (Interpolate +
 //              Limit + normals only): OpenSubdiv's best case, for a mesh whose topology is reused.
+//   Cgal       CGAL::Subdivision_method_3::CatmullClark_subdivision on a copy of a Surface_mesh,
+//              depth iterations: refined control points only (no limit positions, no normals),
+//              one sample per output vertex. The copy is timed, as the method refines in place.
 //
 // Meshes, generated here so the binary needs no files:
 //   torus  32 x 16 quads, every vertex of valence 4: every patch regular.
@@ -40,6 +43,10 @@
 #include <opensubdiv/far/topologyDescriptor.h>
 #include <opensubdiv/far/topologyRefinerFactory.h>
 
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/subdivision_method_3.h>
+
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -63,6 +70,9 @@ using namespace OpenSubdiv;
 // machine has 24 GiB, shared.
 constexpr double kFarBytesPerVertex = 380;
 constexpr double kFarMaxBytes = 4.0 * (1ull << 30);
+// CGAL's Surface_mesh at the last level, and the level before it while refining: ~200 bytes a
+// vertex (a point, 4 halfedges of 4 indices, a face, the property maps), under the same cap.
+constexpr double kCgalBytesPerVertex = 200;
 // Samples are kept alive in blocks of this many, as fdtess's own span buffer does.
 constexpr int kBlock = 256;
 
@@ -357,16 +367,45 @@ class FarMethod final : public Method {
   float nrm_[kBlock][3];
 };
 
+// CGAL's Catmull-Clark on a Surface_mesh: the mesh is copied each pass, as the subdivision
+// replaces it in place.
+class CgalMethod final : public Method {
+ public:
+  using Mesh = CGAL::Surface_mesh<CGAL::Simple_cartesian<double>::Point_3>;
+  CgalMethod(const fdtess::PolygonSoup& soup, int depth) : depth_(depth) {
+    std::vector<Mesh::Vertex_index> vs;
+    for (const auto& p : soup.positions) vs.push_back(mesh_.add_vertex({p[0], p[1], p[2]}));
+    std::vector<Mesh::Vertex_index> face;
+    for (std::size_t f = 0; f + 1 < soup.face_offsets.size(); ++f) {
+      face.clear();
+      for (std::uint32_t c = soup.face_offsets[f]; c < soup.face_offsets[f + 1]; ++c) face.push_back(vs[soup.face_vertices[c]]);
+      if (mesh_.add_face(face) == Mesh::null_face()) throw std::runtime_error("CGAL rejected a face");
+    }
+  }
+  std::uint64_t pass() override {
+    Mesh m = mesh_;
+    CGAL::Subdivision_method_3::CatmullClark_subdivision(m, CGAL::parameters::number_of_iterations(depth_));
+    benchmark::DoNotOptimize(m.point(*m.vertices().begin()));
+    return m.number_of_vertices();
+  }
+
+ private:
+  Mesh mesh_;
+  int depth_;
+};
+
 std::unique_ptr<Method> make_method(const std::string& method, const fdtess::PolygonSoup& soup, int depth) {
   if (method == "Fdtess") return std::make_unique<FdtessMethod>(soup, depth);
   if (method == "Bfr") return std::make_unique<BfrMethod>(soup, depth);
   if (method == "FarFull") return std::make_unique<FarMethod>(soup, depth, true);
   if (method == "FarPrimvar") return std::make_unique<FarMethod>(soup, depth, false);
-  throw std::invalid_argument("unknown method " + method + " (Fdtess, Bfr, FarFull, FarPrimvar)");
+  if (method == "Cgal") return std::make_unique<CgalMethod>(soup, depth);
+  throw std::invalid_argument("unknown method " + method + " (Fdtess, Bfr, FarFull, FarPrimvar, Cgal)");
 }
 
 bool far_too_big(const std::string& method, const fdtess::PolygonSoup& soup, int depth) {
-  return method.starts_with("Far") && lattice_vertices(soup, depth) * kFarBytesPerVertex > kFarMaxBytes;
+  const double per_vertex = method.starts_with("Far") ? kFarBytesPerVertex : method == "Cgal" ? kCgalBytesPerVertex : 0;
+  return lattice_vertices(soup, depth) * per_vertex > kFarMaxBytes;
 }
 
 void run_benchmark(benchmark::State& state, const std::string& method, const std::string& mesh_name) {
@@ -374,8 +413,7 @@ void run_benchmark(benchmark::State& state, const std::string& method, const std
   const fdtess::PolygonSoup& soup = soup_for(mesh_name);
   const double vertices = lattice_vertices(soup, depth);
   if (far_too_big(method, soup, depth)) {
-    state.SkipWithError(("not run: Far needs ~" + std::to_string(int(vertices * kFarBytesPerVertex / (1 << 20))) +
-                         " MiB here, over the 4 GiB cap").c_str());
+    state.SkipWithError(("not run: " + method + " would need over the 4 GiB cap here").c_str());
     for (auto _ : state) {
     }
     return;
@@ -397,7 +435,7 @@ void run_benchmark(benchmark::State& state, const std::string& method, const std
 
 void register_all() {
   for (const char* mesh : {"torus", "mixed"})
-    for (const char* method : {"Fdtess", "Bfr", "FarFull", "FarPrimvar"}) {
+    for (const char* method : {"Fdtess", "Bfr", "FarFull", "FarPrimvar", "Cgal"}) {
       const std::string name = std::string(method) + "/" + mesh;
       benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& s) { run_benchmark(s, method, mesh); })
           ->ArgName("depth")
