@@ -51,7 +51,7 @@ rows = {}
 for b in json.load(open(sys.argv[1]))["benchmarks"]:
     if b.get("aggregate_name") != "median" or b.get("error_occurred"):
         continue
-    method, mesh, depth = b["run_name"].split("/")
+    method, mesh, depth = b["run_name"].split("/")[:3]
     rows.setdefault(mesh, {}).setdefault(int(depth.split(":")[1]), {})[method] = b["items_per_second"] / 1e6
 methods = ["Fdtess", "Bfr", "FarFull", "FarPrimvar", "Cgal"]
 print("# medians of bench/tessellate: M samples/s; '-' = not run")
@@ -80,7 +80,7 @@ set multiplot layout 1,2
 set title "Tessellator alone, one thread: samples/s (median)"
 set xlabel "depth"; set ylabel "million samples / s"
 set logscale y; set xtics 2; set xrange [1.5:8.5]; set grid
-set key below horizontal maxcols 2
+set key below maxrows 5 font ",10"
 plot "$dat" index 0 using 1:2 with linespoints lw 2 pt 7 lc rgb "#d62728" title "fdtess, torus", \
      "" index 1 using 1:2 with linespoints lw 2 pt 5 dt 2 lc rgb "#d62728" title "fdtess, mixed", \
      "" index 0 using 1:3 with linespoints lw 2 pt 7 lc rgb "#1f77b4" title "Bfr, torus", \
@@ -89,11 +89,11 @@ plot "$dat" index 0 using 1:2 with linespoints lw 2 pt 7 lc rgb "#d62728" title 
      "" index 1 using 1:4 with linespoints lw 2 pt 5 dt 2 lc rgb "#2ca02c" title "Far uniform, mixed", \
      "" index 0 using 1:5 with linespoints lw 1 pt 6 lc rgb "#98df8a" title "Far, topology reused, torus", \
      "" index 1 using 1:5 with linespoints lw 1 pt 4 dt 2 lc rgb "#98df8a" title "Far, topology reused, mixed", \
-     "" index 0 using 1:6 with linespoints lw 2 pt 7 lc rgb "#ff7f0e" title "CGAL Catmull-Clark (control points), torus", \
-     "" index 1 using 1:6 with linespoints lw 2 pt 5 dt 2 lc rgb "#ff7f0e" title "CGAL Catmull-Clark (control points), mixed"
+     "" index 0 using 1:6 with linespoints lw 2 pt 7 lc rgb "#ff7f0e" title "CGAL (control points), torus", \
+     "" index 1 using 1:6 with linespoints lw 2 pt 5 dt 2 lc rgb "#ff7f0e" title "CGAL (control points), mixed"
 set title "fdtess peak RSS (-j 1, --uv none, PLY to /dev/null)"
 set ylabel "MiB"; set xrange [-0.5:8.5]
-set key center right
+set key inside right center
 plot "$dat" index 2 using 1:2 with linespoints lw 2 pt 7 lc rgb "#d62728" title "cube-sphere, 200,934 faces", \
      "" index 3 using 1:2 with linespoints lw 2 pt 5 lc rgb "#9467bd" title "cube-sphere, 2,400 faces", \
      $load_large with lines dt 3 lc rgb "#d62728" title "loading alone, 200,934 faces", \
