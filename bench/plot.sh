@@ -47,9 +47,12 @@ fi
 dat="$root/docs/performance.dat"
 python3 - "$bench_json" >"$dat" <<'PY'
 import json, sys
+# With one repetition there are no aggregates: the single run is its own median.
+benchmarks = json.load(open(sys.argv[1]))["benchmarks"]
+kind = "median" if any(b.get("aggregate_name") == "median" for b in benchmarks) else None
 rows = {}
-for b in json.load(open(sys.argv[1]))["benchmarks"]:
-    if b.get("aggregate_name") != "median" or b.get("error_occurred"):
+for b in benchmarks:
+    if b.get("aggregate_name") != kind or b.get("error_occurred"):
         continue
     method, mesh, depth = b["run_name"].split("/")[:3]
     rows.setdefault(mesh, {}).setdefault(int(depth.split(":")[1]), {})[method] = b["items_per_second"] / 1e6
