@@ -19,7 +19,10 @@ namespace {
 // tessellator's memory does not grow with the row length 2^depth + 1.
 constexpr int kSpanCapacity = 256;
 
-// Collects the emitter's samples into fixed-size spans for the sink.
+// Collects the emitter's samples into fixed-size spans for the sink. `kTextured`: the run has
+// texture coordinates (and so seams to take positions across); a template parameter, so that
+// the plain run's per-sample path stays as small as it was and inlines.
+template <bool kTextured>
 class SpanBuffer {
  public:
   SpanBuffer(SampleSink& sink, bool normals, UvRows* uvs, SeamPositions* borrowed)
@@ -33,22 +36,24 @@ class SpanBuffer {
   void end_row(int) { flush(); }
 
  private:
-  void push(int i, int j, Vec3r p, Vec3r n) {
+  void push(int i, int j, Vec3r p, const Vec3r& n) {
     if (count_ == kSpanCapacity) flush();
     if (count_ == 0) {
       first_ = i;
       row_ = j;
     }
-    if (borrowed_) borrowed_->apply(i, j, p);
+    if constexpr (kTextured) {
+      borrowed_->apply(i, j, p);
+      uvs_buf_[count_] = uvs_->at(i, j);
+    }
     positions_[count_] = p;
     normals_buf_[count_] = n;
-    if (uvs_) uvs_buf_[count_] = uvs_->at(i, j);
     ++count_;
   }
   void flush() {
     if (count_ == 0) return;
     sink_.samples({face_, row_, first_, count_, positions_, normals_ ? normals_buf_ : nullptr,
-                   uvs_ ? uvs_buf_ : nullptr});
+                   kTextured ? uvs_buf_ : nullptr});
     count_ = 0;
   }
 
@@ -60,7 +65,7 @@ class SpanBuffer {
   int row_ = 0, first_ = 0, count_ = 0;
   Vec3r positions_[kSpanCapacity];
   Vec3r normals_buf_[kSpanCapacity];
-  Vec2r uvs_buf_[kSpanCapacity];
+  Vec2r uvs_buf_[kTextured ? kSpanCapacity : 1];
 };
 
 // "line 12" (or "mesh 0 primitive 1") for face f of the control mesh, else "face f".
@@ -201,9 +206,15 @@ void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin
     st.uvs->begin(id);
     st.borrowed->begin(tess_.seams_.of(id));
   }
-  SpanBuffer buffer(sink, st.normals, st.uvs.get(), st.borrowed.get());
-  buffer.begin(id);
-  st.emitter.emit(st.plan, buffer, row_begin, row_end);
+  if (st.uvs) {
+    SpanBuffer<true> buffer(sink, st.normals, st.uvs.get(), st.borrowed.get());
+    buffer.begin(id);
+    st.emitter.emit(st.plan, buffer, row_begin, row_end);
+  } else {
+    SpanBuffer<false> buffer(sink, st.normals, nullptr, nullptr);
+    buffer.begin(id);
+    st.emitter.emit(st.plan, buffer, row_begin, row_end);
+  }
   if (row_end == st.plan.size + 1) sink.end_face(id);
 }
 
