@@ -1,5 +1,9 @@
 #pragma once
 // Shared helpers of the tessellator tests: load a bundled mesh, collect a tessellation.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <string>
 #include <tuple>
@@ -51,6 +55,29 @@ inline int corner_of(int i, int j, int n) {
   if (i == n && j == n) return 2;
   if (i == 0 && j == n) return 3;
   return -1;
+}
+
+// Levels until the last semi-sharp value has decayed: sharpness falls by at least 1 per level
+// under both methods, so ceil of the largest finite value.
+inline int decay_levels(const PolygonSoup& soup) {
+  float most = 0;
+  for (const CreaseTag& c : soup.creases)
+    if (c.sharpness < 10.0f) most = std::max(most, c.sharpness);
+  for (const CornerTag& c : soup.corners)
+    if (c.sharpness < 10.0f) most = std::max(most, c.sharpness);
+  return static_cast<int>(std::ceil(most));
+}
+
+// The six face-varying modes that OpenSubdiv has, as a test parameter, and their test names.
+inline auto all_fvar_modes() {
+  return ::testing::Values(UvMode::kLinear, UvMode::kBoundaries, UvMode::kCornersOnly, UvMode::kCornersPlus1,
+                           UvMode::kCornersPlus2, UvMode::kSmooth);
+}
+inline std::string uv_mode_test_name(const ::testing::TestParamInfo<UvMode>& info) {
+  std::string name = uv_mode_name(info.param);
+  for (char& c : name)
+    if (c == '-') c = '_';
+  return name;
 }
 
 struct CollectedSample {

@@ -50,17 +50,6 @@ double angle_between(const Vec3r& a, const Vec3r& b) {
   return std::atan2(std::sqrt(dot(c, c)), dot(a, b));
 }
 
-// Levels until the last semi-sharp value has decayed: sharpness falls by at least 1 per level
-// under both methods, so ceil of the largest finite value.
-int decay_levels(const PolygonSoup& soup) {
-  float most = 0;
-  for (const CreaseTag& c : soup.creases)
-    if (c.sharpness < 10.0f) most = std::max(most, c.sharpness);
-  for (const CornerTag& c : soup.corners)
-    if (c.sharpness < 10.0f) most = std::max(most, c.sharpness);
-  return static_cast<int>(std::ceil(most));
-}
-
 struct Errors {
   double position = 0, normal = 0, normal_at_ev = 0, normal_on_sharp = 0, normal_on_sharp_ev = 0;
   std::size_t samples = 0, sharp_samples = 0;

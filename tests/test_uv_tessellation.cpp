@@ -134,15 +134,7 @@ TEST_P(UvModes, ParallelRunsGiveTheSameUvs) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllModes, UvModes,
-                         ::testing::Values(UvMode::kLinear, UvMode::kBoundaries, UvMode::kCornersOnly,
-                                           UvMode::kCornersPlus1, UvMode::kCornersPlus2, UvMode::kSmooth),
-                         [](const auto& info) {
-                           std::string name = uv_mode_name(info.param);
-                           for (char& c : name)
-                             if (c == '-') c = '_';
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(AllModes, UvModes, all_fvar_modes(), uv_mode_test_name);
 
 TEST(UvTessellation, SmoothUvsThatAreThePositionsXyWithoutSeamsFollowThePositions) {
   const ControlMesh control = build_control_mesh(grid_with_dart_seam(false));

@@ -26,15 +26,6 @@
 namespace fdtess::testing {
 namespace {
 
-int decay_levels(const PolygonSoup& soup) {
-  float most = 0;
-  for (const CreaseTag& c : soup.creases)
-    if (c.sharpness < 10.0f) most = std::max(most, c.sharpness);
-  for (const CornerTag& c : soup.corners)
-    if (c.sharpness < 10.0f) most = std::max(most, c.sharpness);
-  return static_cast<int>(std::ceil(most));
-}
-
 // The bundled shapes with texture coordinates that fdtess builds (non-manifold ones, which it
 // refuses by design, are left out, and named).
 std::vector<std::string> textured_shapes() {
@@ -152,15 +143,7 @@ TEST_P(UvsVsOsd, EveryTexturedShapeAtDepthsOneToSix) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllModes, UvsVsOsd,
-                         ::testing::Values(UvMode::kLinear, UvMode::kBoundaries, UvMode::kCornersOnly,
-                                           UvMode::kCornersPlus1, UvMode::kCornersPlus2, UvMode::kSmooth),
-                         [](const auto& info) {
-                           std::string name = uv_mode_name(info.param);
-                           for (char& c : name)
-                             if (c == '-') c = '_';
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(AllModes, UvsVsOsd, all_fvar_modes(), uv_mode_test_name);
 
 }  // namespace
 }  // namespace fdtess::testing

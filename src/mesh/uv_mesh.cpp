@@ -103,9 +103,11 @@ class UvMeshBuilder {
     const std::size_t n = hs.size();
     // joined[i]: faces i and i+1 (cyclically) meet across a continuous edge.
     std::vector<char> joined(n, 0);
-    for (std::size_t i = 0; i + 1 < n || (!boundary && i < n); ++i) joined[i] = continuous(m_.next(hs[i]));
     cut = false;
-    for (std::size_t i = 0; i + 1 < n || (!boundary && i < n); ++i) cut = cut || !joined[i];
+    for (std::size_t i = 0; i + 1 < n || (!boundary && i < n); ++i) {
+      joined[i] = continuous(m_.next(hs[i]));
+      cut = cut || !joined[i];
+    }
     std::size_t start = 0;
     if (!boundary && cut)
       while (joined[(start + n - 1) % n]) ++start;  // begin right after a cut

@@ -7,12 +7,6 @@
 namespace fdtess {
 namespace {
 
-HalfedgeIndex face_halfedge(const QuadMesh& quads, std::uint32_t f, int k) {
-  HalfedgeIndex h = quads.first_halfedge[f];
-  for (int s = 0; s < k; ++s) h = quads.mesh.next(h);
-  return h;
-}
-
 // A sample of the band's face that another face owns: where it lies in the owner's lattice,
 // and where it goes in the chunk.
 struct Borrowed {
@@ -34,7 +28,7 @@ class BorderOwners {
   // Appends the borrowed sample (i, j) of face f, on corner k, if another face owns it.
   void corner(std::uint32_t f, int k, std::uint32_t local, std::vector<Borrowed>& out) const {
     const SurfaceMesh& mesh = quads_.mesh;
-    const VertexIndex v = mesh.source(face_halfedge(quads_, f, k));
+    const VertexIndex v = mesh.source(quads_.face_halfedge(f, k));
     std::uint32_t owner = f;
     const HalfedgeIndex start = mesh.halfedge(v);  // a halfedge into v
     HalfedgeIndex h = start;
@@ -44,7 +38,7 @@ class BorderOwners {
     } while (h != start);
     if (owner == f) return;
     for (int c = 0; c < 4; ++c) {
-      if (mesh.source(face_halfedge(quads_, owner, c)) != v) continue;
+      if (mesh.source(quads_.face_halfedge(owner, c)) != v) continue;
       int i = 0, j = 0;
       edge_point(c, 0, n_, i, j);
       out.push_back({owner, i, j, local});
@@ -57,12 +51,12 @@ class BorderOwners {
   // face owns the edge.
   void edge(std::uint32_t f, int k, int t, std::uint32_t local, std::vector<Borrowed>& out) const {
     const SurfaceMesh& mesh = quads_.mesh;
-    const HalfedgeIndex o = mesh.opposite(face_halfedge(quads_, f, k));
+    const HalfedgeIndex o = mesh.opposite(quads_.face_halfedge(f, k));
     if (mesh.is_border(o)) return;
     const std::uint32_t g = static_cast<std::uint32_t>(mesh.face(o).idx());
     if (g >= f) return;
     for (int e = 0; e < 4; ++e) {
-      if (face_halfedge(quads_, g, e) != o) continue;
+      if (quads_.face_halfedge(g, e) != o) continue;
       int i = 0, j = 0;
       edge_point(e, n_ - t, n_, i, j);  // the owner runs the edge the other way
       out.push_back({g, i, j, local});

@@ -126,22 +126,18 @@ std::uint32_t LatticeNumbering::neighbour(std::uint32_t f, HalfedgeIndex h) cons
   return quads_.is_hole(g) ? kNoFace : g;
 }
 
-HalfedgeIndex LatticeNumbering::face_halfedge(std::uint32_t f, int k) const {
-  HalfedgeIndex h = quads_.first_halfedge[f];
-  for (int s = 0; s < k; ++s) h = quads_.mesh.next(h);
-  return h;
-}
+HalfedgeIndex LatticeNumbering::face_halfedge(std::uint32_t f, int k) const { return quads_.face_halfedge(f, k); }
 
 int LatticeNumbering::edge_number(std::uint32_t f, HalfedgeIndex h) const {
-  for (int k = 0; k < 4; ++k)
-    if (face_halfedge(f, k) == h) return k;
-  throw std::logic_error("halfedge is not on face " + std::to_string(f));
+  const int k = quads_.edge_number(f, h);
+  if (k < 0) throw std::logic_error("halfedge is not on face " + std::to_string(f));
+  return k;
 }
 
 int LatticeNumbering::corner_number(std::uint32_t f, VertexIndex v) const {
-  for (int k = 0; k < 4; ++k)
-    if (quads_.mesh.source(face_halfedge(f, k)) == v) return k;
-  throw std::logic_error("vertex is not on face " + std::to_string(f));
+  const int k = quads_.corner_number(f, v);
+  if (k < 0) throw std::logic_error("vertex is not on face " + std::to_string(f));
+  return k;
 }
 
 bool LatticeNumbering::owns(std::uint32_t f, int i, int j) const {

@@ -26,6 +26,25 @@ struct QuadMesh {
   // neighbours' surface is unchanged, but not emitted. Empty when there are no holes.
   std::vector<std::uint8_t> hole;
   bool is_hole(std::uint32_t f) const { return f < hole.size() && hole[f] != 0; }
+
+  // Face f's halfedge leaving its corner k (edge k runs from corner k to corner k+1).
+  HalfedgeIndex face_halfedge(std::uint32_t f, int k) const {
+    HalfedgeIndex h = first_halfedge[f];
+    for (int s = 0; s < k; ++s) h = mesh.next(h);
+    return h;
+  }
+  // Which edge of face f halfedge h is, or -1.
+  int edge_number(std::uint32_t f, HalfedgeIndex h) const {
+    for (int k = 0; k < 4; ++k)
+      if (face_halfedge(f, k) == h) return k;
+    return -1;
+  }
+  // Which corner of face f vertex v is, or -1.
+  int corner_number(std::uint32_t f, VertexIndex v) const {
+    for (int k = 0; k < 4; ++k)
+      if (mesh.source(face_halfedge(f, k)) == v) return k;
+    return -1;
+  }
   // Creases (crease.h), per edge and per vertex of `mesh`: edge sharpness (infinite on the
   // boundary), each vertex's crease data (a boundary corner is infinitely sharp under
   // edge-and-corner, as OpenSubdiv makes it), and whether a vertex has sharpness or a sharp

@@ -7,24 +7,6 @@
 namespace fdtess {
 namespace {
 
-HalfedgeIndex face_halfedge(const QuadMesh& q, std::uint32_t f, int k) {
-  HalfedgeIndex h = q.first_halfedge[f];
-  for (int s = 0; s < k; ++s) h = q.mesh.next(h);
-  return h;
-}
-
-int halfedge_number(const QuadMesh& q, std::uint32_t f, HalfedgeIndex h) {
-  for (int k = 0; k < 4; ++k)
-    if (face_halfedge(q, f, k) == h) return k;
-  return -1;
-}
-
-int corner_number(const QuadMesh& q, std::uint32_t f, VertexIndex v) {
-  for (int k = 0; k < 4; ++k)
-    if (q.mesh.source(face_halfedge(q, f, k)) == v) return k;
-  return -1;
-}
-
 // The lowest face at each vertex (skipping holes when `writers`): the face that computes the
 // vertex's sample, or (writers) the one that writes it (LatticeNumbering's rule).
 std::vector<std::uint32_t> vertex_owners(const QuadMesh& q, bool writers) {
@@ -48,12 +30,12 @@ SeamSources::SeamSources(const QuadMesh& positions, const QuadMesh& uvs) {
     if (uvs.is_hole(g)) continue;
     FaceBorrows b;
     for (int k = 0; k < 4; ++k) {
-      const HalfedgeIndex h = face_halfedge(positions, g, k), hu = face_halfedge(uvs, g, k);
+      const HalfedgeIndex h = positions.face_halfedge(g, k), hu = uvs.face_halfedge(g, k);
       // Corner k: ours to write in the UV mesh, another face's in the positions.
       const std::uint32_t p = position_owner[positions.mesh.source(h).idx()];
       if (uv_owner[uvs.mesh.source(hu).idx()] == g && p != g) {
         b.elements |= 1u << k;
-        b.from[k] = {p, corner_number(positions, p, positions.mesh.source(h))};
+        b.from[k] = {p, positions.corner_number(p, positions.mesh.source(h))};
       }
       // Edge k: ours to write (a border of the UV mesh, or a hole or a later face across it),
       // computed by a lower face across it in the positions.
@@ -63,7 +45,7 @@ SeamSources::SeamSources(const QuadMesh& positions, const QuadMesh& uvs) {
       const std::uint32_t across = positions.mesh.face(o).idx();
       if (ours && across < g) {
         b.elements |= 1u << (4 + k);
-        b.from[4 + k] = {across, 4 + halfedge_number(positions, across, o)};
+        b.from[4 + k] = {across, 4 + positions.edge_number(across, o)};
       }
     }
     if (b.elements == 0) continue;
