@@ -9,12 +9,18 @@
 //   out.sample(i, j, position, du, dv)   (du, dv: tangents; zero when derivatives are off)
 //   out.point(i, j, const LimitSample&)  (a lattice point evaluated by limit masks)
 //   out.end_row(j)
+// In double, an `Out` that also has
+//   out.run(i, j, RowDifferences& d, count)  (samples i .. i+count-1 of row j, from d)
+// gets each patch's part of a row as one run instead, for tess/row_kernel.h to write in one
+// tight loop; the samples are the same.
 #include <algorithm>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include "tess/face_plan.h"
 #include "tess/forward_difference.h"
+#include "tess/row_kernel.h"
 
 namespace fdtess {
 
@@ -83,6 +89,14 @@ void FaceEmitter<T>::emit_row(const PatchState& s, int j, int first_i, Out& out)
     dv = cubic_start(bspline_coefficients(r), s.h);
   }
   const int i0 = s.patch->i0, n = s.patch->size;
+  if constexpr (std::is_same_v<T, double> && requires(RowDifferences& d) { out.run(0, 0, d, 0); }) {
+    RowDifferences d = RowDifferences::from(pos, du, dv);
+    // The run starts after the samples a patch to the left already gave (at most its border).
+    const int skip = std::max(first_i - i0, 0);
+    for (int i = 0; i < skip; ++i) d.step();
+    if (skip <= n) out.run(i0 + skip, j, d, n + 1 - skip);
+    return;
+  }
   for (int i = 0;; ++i) {
     if (i0 + i >= first_i) out.sample(i0 + i, j, pos.f, du.f, dv.f);
     if (i == n) break;

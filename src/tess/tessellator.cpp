@@ -5,6 +5,7 @@
 #include <string>
 
 #include "tess/face_emitter.h"
+#include "tess/row_kernel.h"
 #include "tess/gather.h"
 #include "mesh/uv_mesh.h"
 #include "tess/face_uvs.h"
@@ -33,6 +34,27 @@ class SpanBuffer {
     push(i, j, p, normals_ ? normalized(cross(du, dv)) : Vec3r{});
   }
   void point(int i, int j, const LimitSample& s) { push(i, j, s.position, s.normal); }
+  // Samples i .. i+count-1 of row j, forward-differenced straight into the span's arrays.
+  void run(int i, int j, RowDifferences& d, int count) {
+    while (count > 0) {
+      if (count_ == kSpanCapacity) flush();
+      if (count_ == 0) {
+        first_ = i;
+        row_ = j;
+      }
+      const int m = std::min(count, kSpanCapacity - count_);
+      fd_row(d, m, positions_ + count_, normals_ ? normals_buf_ + count_ : nullptr);
+      if constexpr (kTextured) {
+        for (int k = 0; k < m; ++k) {
+          borrowed_->apply(i + k, j, positions_[count_ + k]);
+          uvs_buf_[count_ + k] = uvs_->at(i + k, j);
+        }
+      }
+      count_ += m;
+      i += m;
+      count -= m;
+    }
+  }
   void end_row(int) { flush(); }
 
  private:
@@ -63,8 +85,8 @@ class SpanBuffer {
   SeamPositions* borrowed_;
   std::uint32_t face_ = 0;
   int row_ = 0, first_ = 0, count_ = 0;
-  Vec3r positions_[kSpanCapacity];
-  Vec3r normals_buf_[kSpanCapacity];
+  Vec3r positions_[kSpanCapacity + kRowKernelSlack];
+  Vec3r normals_buf_[kSpanCapacity + kRowKernelSlack];
   Vec2r uvs_buf_[kTextured ? kSpanCapacity : 1];
 };
 

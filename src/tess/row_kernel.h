@@ -1,0 +1,45 @@
+#pragma once
+// The innermost loop of the tessellator: one run of a lattice row of a regular patch, by
+// forward differencing (three additions per coordinate for the position, five more for the two
+// tangents), with the unit normal cross(du, dv) of every sample.
+//
+// Two kernels that give the same bits: `fd_row` keeps each 3-vector in one SIMD register
+// (x, y, z and a zero lane) and is compiled for AVX2 and for the baseline, picked at load time;
+// `fd_row_reference` is the plain scalar loop, the specification the other is tested against.
+// Both do the same IEEE operations in the same order, and neither is built with fused
+// multiply-add, so they agree to the bit on every machine.
+#include "tess/forward_difference.h"
+
+namespace fdtess {
+
+// A 3-vector padded to four lanes (w = 0), so that the kernel loads it in one instruction.
+struct alignas(32) Lane4 {
+  double x = 0, y = 0, z = 0, w = 0;
+};
+
+// The forward differences of a row at its current sample: the value and its differences.
+struct RowDifferences {
+  Lane4 position[4];  // f, Δf, Δ²f, Δ³f
+  Lane4 du[3];        // tangent along the row: the derivative of the position's cubic
+  Lane4 dv[4];        // tangent across the rows, a cubic along the row
+
+  static RowDifferences from(const CubicFd<double>& position, const QuadraticFd<double>& du,
+                             const CubicFd<double>& dv);
+  // One step without writing a sample.
+  void step();
+};
+
+// fd_row writes each position and normal as one 32-byte store whose last 8 bytes fall on the
+// next element, so its outputs need this many Vec3r of room after the last sample.
+inline constexpr int kRowKernelSlack = 1;
+
+// Writes `count` samples starting at the current one into positions[0..count) and, when
+// `normals` is not null, their unit normals (zero where du x dv is zero) into normals[0..count),
+// and leaves `d` at the sample after the last. Without normals the tangents are not stepped.
+// positions and normals need count + kRowKernelSlack elements.
+void fd_row(RowDifferences& d, int count, Vec3r* positions, Vec3r* normals);
+
+// The same samples by the plain scalar loop, with no slack needed.
+void fd_row_reference(RowDifferences& d, int count, Vec3r* positions, Vec3r* normals);
+
+}  // namespace fdtess
