@@ -36,7 +36,7 @@ ControlGrid to_face_orientation(const ControlGrid& g, int turns) {
 }  // namespace
 
 FacePlanner::FacePlanner(BoundaryMode mode, CreaseMethod method, int max_valence)
-    : mode_(mode), method_(method) {
+    : mode_(mode), method_(method), templates_(mode, method) {
   const std::size_t quads = neighbourhood_quads(max_valence), points = neighbourhood_points(max_valence);
   // A split of a neighbourhood makes at most 4 child quads per quad at the face's corners and
   // a point per quad, per edge at a corner and per corner.
@@ -52,6 +52,7 @@ FacePlanner::FacePlanner(BoundaryMode mode, CreaseMethod method, int max_valence
   scratch_.face_child.reserve(quads);
   scratch_.edge_point.reserve(4 * quads);
   scratch_.remap.reserve(4 + 5 * quads);
+  for (auto& m : pending_) m.reserve(quads, points);
 }
 
 int FacePlanner::acquire_slot() {
@@ -84,7 +85,48 @@ void FacePlanner::add_corner_points(const LocalMesh& mesh, int quad, const Frame
   }
 }
 
+FacePlanner::Frame FacePlanner::child_frame(const Frame& parent, int k) const {
+  int a = kCornerOffset[k][0] * parent.size, b = kCornerOffset[k][1] * parent.size;
+  rotate(parent.turns, a, b);
+  return {parent.oi + a, parent.oj + b, parent.turns + k, parent.size / 2};
+}
+
+bool FacePlanner::split_by_template(const LocalMesh& mesh, const Work& item, FacePlan& out) {
+  const SplitTemplate* split = templates_.find(mesh, item.quad);
+  if (split == nullptr) return false;
+  int pending = 0;
+  ControlGrid grid;
+  for (int k = 0; k < 4; ++k) {
+    const Frame cf = child_frame(item.frame, k);
+    const SplitTemplate::Child& c = split->children[k];
+    if (c.kind == SplitChild::kPatch) {
+      for (int m = 0; m < 16; ++m) grid[m] = split->row(c.first_row + m, mesh.points);
+      add_patch(cf, grid, out);
+      continue;
+    }
+    LocalMesh& child = pending_[pending];
+    split->child_mesh(k, mesh.points, child);
+    if (item.depth == 1) {
+      add_corner_points(child, c.quad, cf, out);
+      continue;
+    }
+    pending_work_[pending++] = {-1, c.quad, cf, item.depth - 1};
+  }
+  // `mesh` is the parent's slot: only now, with every child computed, may it be reused.
+  int reusable = item.slot;
+  for (int p = 0; p < pending; ++p) {
+    const int slot = reusable >= 0 ? reusable : acquire_slot();
+    reusable = -1;
+    std::swap(slots_[slot], pending_[p]);
+    pending_work_[p].slot = slot;
+    stack_.push_back(pending_work_[p]);
+  }
+  if (reusable >= 0) free_slots_.push_back(reusable);
+  return true;
+}
+
 bool FacePlanner::split_once(const LocalMesh& mesh, const Work& item, FacePlan& out) {
+  if (item.slot >= 0) return split_by_template(mesh, item, out);
   std::array<int, 4> child_quad{};
   if (!split_face(mesh, item.quad, method_, refined_, child_quad, scratch_)) return false;
   const int half = item.frame.size / 2;
@@ -122,6 +164,7 @@ bool FacePlanner::plan(const LocalMesh& neighbourhood, int quad, int depth, Face
     add_patch(whole, grid, out);
     return true;
   }
+  templates_.reserve();  // at every depth, so the heap does not depend on it
   bool ok = true;
   if (depth == 0) add_corner_points(neighbourhood, quad, whole, out);
   stack_.clear();

@@ -14,6 +14,7 @@
 #include "subd/limit_masks.h"
 #include "subd/regular_patch.h"
 #include "subd/split.h"
+#include "subd/split_template.h"
 
 namespace fdtess {
 
@@ -79,6 +80,8 @@ class FacePlanner {
   };
 
   bool split_once(const LocalMesh& mesh, const Work& item, FacePlan& out);
+  bool split_by_template(const LocalMesh& mesh, const Work& item, FacePlan& out);
+  Frame child_frame(const Frame& parent, int k) const;
   void add_patch(const Frame& frame, const ControlGrid& grid, FacePlan& out) const;
   void add_corner_points(const LocalMesh& mesh, int quad, const Frame& frame, FacePlan& out);
   int acquire_slot();
@@ -94,6 +97,11 @@ class FacePlanner {
   std::vector<Work> stack_;
   SplitScratch scratch_;
   VertexRing ring_;
+  // Splits below the first level go through templates (split_template.h), which every
+  // planner builds alike, so a face's plan does not depend on what the planner saw before.
+  SplitTemplates templates_;
+  std::array<LocalMesh, 4> pending_;  // irregular children of a templated split, until slotted
+  std::array<Work, 4> pending_work_;
 };
 
 }  // namespace fdtess

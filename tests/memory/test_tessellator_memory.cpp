@@ -91,6 +91,9 @@ struct MemoryCase {
   // The depth compared with 10. A semi-sharp crease of sharpness s keeps the faces along it
   // irregular for ceil(s) levels, so the plan of such a face grows with the depth until then
   // (by up to 2^ceil(s) sub-patches) and stays flat after: compare from that depth on.
+  // A mesh that takes one Catmull-Clark step first has its faces split below their first level
+  // only from depth 3: the split templates' working buffers (subd/split_template.h, sized by
+  // the valence, not the depth) first appear there.
   int from_depth = 2;
 };
 
@@ -112,7 +115,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(MemoryCase{"data/torus_4x4.obj", BoundaryMode::kEdgeAndCorner},
                       MemoryCase{"data/cube.obj", BoundaryMode::kEdgeAndCorner},
                       MemoryCase{"data/open_grid.obj", BoundaryMode::kEdgeOnly},
-                      MemoryCase{"tests/data/osd/catmark_pole64.obj", BoundaryMode::kEdgeAndCorner},
+                      MemoryCase{"tests/data/osd/catmark_pole64.obj", BoundaryMode::kEdgeAndCorner, 3},
                       // Creases: infinitely sharp ones with corners, semi-sharp ones decaying.
                       MemoryCase{"tests/data/osd/catmark_cube_creases2.obj", BoundaryMode::kEdgeAndCorner},
                       MemoryCase{"tests/data/osd/catmark_tent_creases1.obj", BoundaryMode::kEdgeAndCorner},

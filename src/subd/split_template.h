@@ -1,0 +1,108 @@
+#pragma once
+// One local Catmull-Clark split (split.h) of a neighbourhood, written down as a linear map of
+// its points: what split_face, gather_regular_patch and extract_neighbourhood compute from the
+// points is linear in them (every Catmark rule, crease blend and phantom point is a fixed
+// weighted sum once the topology and sharpness are fixed), so a neighbourhood's topology alone
+// fixes the weights. Bfr caches irregular patches by topology for the same reason.
+//
+// The split loop meets the same few topologies over and over: below the first level, the
+// child at an extraordinary vertex of valence n has the same neighbourhood at every level (n
+// faces round the vertex, regular vertices elsewhere), so its split is the per-valence
+// subdivision matrix of Stam's method. SplitTemplates keeps those maps, keyed by the whole
+// topology (quads, boundary, sharpness, point creases), so applying one is a few sparse dot
+// products instead of a split.
+//
+// The weights are found by running the splitter itself on unit points, three inputs at a time
+// (one per coordinate), so a template gives what the splitter gives, to rounding: its sums
+// run in another order, so the bits may differ from a direct split's in the last place. Callers
+// that need the same bits for the same face on every run (all of fdtess's outputs) must use
+// templates for the same splits whether cached or not: find() builds one when it is missing.
+//
+// Memory: the cache's storage is reserved in one piece (about 1.2 MB) before first use and
+// never grows: a mesh with more topologies than fit is served by a template built for one use.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "subd/local_mesh.h"
+#include "subd/regular_patch.h"
+#include "subd/split.h"
+
+namespace fdtess {
+
+enum class SplitChild { kPatch, kNeighbourhood };
+
+// Flat arrays that templates are appended to: rows of weights and the children's topologies.
+struct TemplateStore {
+  std::vector<std::uint32_t> row_begin;  // row r: entries [row_begin[r], row_begin[r] + row_size[r])
+  std::vector<std::uint16_t> row_size;
+  std::vector<std::uint16_t> column;
+  std::vector<double> weight;
+  std::vector<std::array<int, 4>> quads, across;
+  std::vector<std::array<bool, 4>> boundary;
+  std::vector<std::array<float, 4>> sharpness;
+  std::vector<PointCrease> point_crease;
+  std::vector<std::uint32_t> keys;
+
+  void clear();
+  void reserve(std::size_t rows, std::size_t weights, std::size_t quad_count, std::size_t points, std::size_t key_words);
+  // Whether `other` can be appended without any array growing past its capacity.
+  bool has_room_for(const TemplateStore& other) const;
+};
+
+struct SplitTemplate {
+  struct Child {
+    SplitChild kind = SplitChild::kPatch;
+    int quad = -1;                  // kNeighbourhood: the child quad in its neighbourhood
+    std::uint32_t first_row = 0;    // kPatch: 16 rows, grid order; kNeighbourhood: one per point
+    std::uint32_t quads_begin = 0, quad_count = 0;    // kNeighbourhood: its quads in the store
+    std::uint32_t points_begin = 0, point_count = 0;  // and its points' creases
+  };
+  const TemplateStore* store = nullptr;
+  std::array<Child, 4> children;  // child k: OpenSubdiv's child face k (split.h)
+  std::uint32_t key_begin = 0, key_size = 0;
+
+  // Row r applied to the parent's points.
+  Vec3r row(std::uint32_t r, const std::vector<Vec3r>& points) const;
+  // Child k's neighbourhood with its points computed from the parent's (no allocation when
+  // `out` has room: reserve it for the largest valence).
+  void child_mesh(int k, const std::vector<Vec3r>& parent_points, LocalMesh& out) const;
+};
+
+class SplitTemplates {
+ public:
+  SplitTemplates(BoundaryMode mode, CreaseMethod method) : mode_(mode), method_(method) {}
+
+  // The template splitting `quad` of `mesh` (a neighbourhood from extract_neighbourhood, at
+  // most 65,535 points). Valid until the next call. Returns null when the splitter fails
+  // (an incomplete ring), as split_face does.
+  const SplitTemplate* find(const LocalMesh& mesh, int quad);
+
+  std::size_t cached() const { return entries_.size(); }
+
+  // Reserves the cache's fixed storage now (find() does it on first use otherwise), so that
+  // a planner's heap use is the same whether or not its faces get deep enough to use it.
+  void reserve();
+
+ private:
+  bool build(const LocalMesh& mesh, int quad);  // into scratch_ / built_
+  void make_key(const LocalMesh& mesh, int quad);
+  const SplitTemplate* store_built();
+
+  BoundaryMode mode_;
+  CreaseMethod method_;
+  std::vector<std::uint32_t> key_;  // the topology being looked up
+  TemplateStore cache_;
+  std::vector<SplitTemplate> entries_;
+  std::vector<std::uint64_t> table_hash_;  // open addressing: hash, and entry index + 1 (0: empty)
+  std::vector<std::uint32_t> table_entry_;
+  // The template being built, in its own store: kept for one use when the cache is full.
+  TemplateStore scratch_;
+  SplitTemplate built_;
+  std::vector<double> dense_;
+  LocalMesh unit_, refined_, child_;
+  SplitScratch split_scratch_;
+  VertexRing ring_;
+};
+
+}  // namespace fdtess
