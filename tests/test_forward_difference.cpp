@@ -8,6 +8,7 @@
 #include <random>
 
 #include "tess/face_emitter.h"
+#include "tess/row_kernel.h"
 
 namespace fdtess::testing {
 namespace {
@@ -38,6 +39,9 @@ struct DirectComparison {
     }
   }
   void sample(int i, int j, const Vec3r& p, const Vec3r& du, const Vec3r& dv) {
+    check(i, j, p, normalized(cross(du, dv)));
+  }
+  void check(int i, int j, const Vec3r& p, const Vec3r& n_fd) {
     ++samples;
     // Every 8th row and the last, in full: the error grows towards the last row and column.
     if (j % 8 != 0 && j != size) return;
@@ -56,7 +60,6 @@ struct DirectComparison {
     }
     const Vec3r d{p.x - static_cast<double>(ex[0]), p.y - static_cast<double>(ex[1]), p.z - static_cast<double>(ex[2])};
     max_position_error = std::max(max_position_error, std::sqrt(dot(d, d)));
-    const Vec3r n_fd = normalized(cross(du, dv));
     const Vec3r n_direct = normalized(cross({static_cast<double>(eu[0]), static_cast<double>(eu[1]), static_cast<double>(eu[2])},
                                             {static_cast<double>(ev[0]), static_cast<double>(ev[1]), static_cast<double>(ev[2])}));
     const Vec3r c = cross(n_fd, n_direct);
@@ -66,7 +69,21 @@ struct DirectComparison {
   void end_row(int) {}
 };
 
-TEST(ForwardDifference, StaysExactAtDepth12FarFromTheOrigin) {
+// The production path: each patch's part of a row as one run of the SIMD row kernel, with the
+// row starts themselves forward-differenced from row to row (face_emitter.h).
+struct DirectComparisonOfRuns : DirectComparison {
+  using DirectComparison::DirectComparison;
+  std::vector<Vec3r> p, n;
+  void run(int i, int j, RowDifferences& d, int count) {
+    p.resize(count + kRowKernelSlack);
+    n.resize(count + kRowKernelSlack);
+    fd_row(d, count, p.data(), n.data());
+    for (int k = 0; k < count; ++k) check(i + k, j, p[k], n[k]);
+  }
+};
+
+template <class Comparison>
+void expect_exact_at_depth_12_far_from_the_origin(const char* path) {
   // A bumpy patch of unit size placed 1000 units from the origin: FD error scales with the
   // coordinates' magnitude, so this is harder than a patch at the origin.
   ControlGrid grid;
@@ -79,12 +96,12 @@ TEST(ForwardDifference, StaysExactAtDepth12FarFromTheOrigin) {
   FacePlan plan;
   plan.size = 1 << kDepth;
   plan.patches.push_back({0, 0, plan.size, grid});
-  DirectComparison direct(grid, plan.size);
+  Comparison direct(grid, plan.size);
   FaceEmitter<double> emitter(/*derivatives=*/true);
   emitter.emit(plan, direct);
 
   const double diagonal = std::sqrt(3.0 * 3.0 * 2 + 0.6 * 0.6);  // the patch's extent
-  std::cout << "  depth " << kDepth << ": " << direct.samples << " samples, max position error "
+  std::cout << "  " << path << ", depth " << kDepth << ": " << direct.samples << " samples, max position error "
             << direct.max_position_error / diagonal << " x patch size, max normal angle "
             << direct.max_normal_angle << " rad\n";
   EXPECT_EQ(direct.samples, static_cast<std::size_t>((plan.size + 1) * (plan.size + 1)));
@@ -92,6 +109,14 @@ TEST(ForwardDifference, StaysExactAtDepth12FarFromTheOrigin) {
   EXPECT_LE(direct.max_position_error, 1e-9 * 1000);
   EXPECT_LE(direct.max_position_error / diagonal, 1e-6);
   EXPECT_LE(direct.max_normal_angle, 1e-9);
+}
+
+TEST(ForwardDifference, StaysExactAtDepth12FarFromTheOrigin) {
+  expect_exact_at_depth_12_far_from_the_origin<DirectComparison>("sample by sample");
+}
+
+TEST(ForwardDifference, RunsStayExactAtDepth12FarFromTheOrigin) {
+  expect_exact_at_depth_12_far_from_the_origin<DirectComparisonOfRuns>("runs, row starts stepped in v");
 }
 
 }  // namespace

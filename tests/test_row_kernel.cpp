@@ -1,7 +1,10 @@
 // The SIMD row kernel against its plain scalar specification: the same bits, sample for
-// sample, and a face emitted through runs equals the same face emitted sample by sample.
+// sample; and a face emitted through runs (row starts stepped along v) against the same face
+// emitted sample by sample (row starts set up per row), equal to rounding.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <random>
 #include <vector>
@@ -109,7 +112,7 @@ struct Recorder<true> : Recorder<false> {
   }
 };
 
-TEST(RowKernel, AFaceEmittedInRunsEqualsTheSameFaceSampleBySample) {
+TEST(RowKernel, AFaceEmittedInRunsMatchesTheSameFaceSampleBySample) {
   // Four patches side by side and above each other, as the split loop places them, so that
   // runs start after a neighbour's shared border sample.
   std::mt19937 rng(3);
@@ -125,10 +128,17 @@ TEST(RowKernel, AFaceEmittedInRunsEqualsTheSameFaceSampleBySample) {
   Recorder<false> samples(plan.size);
   FaceEmitter<double>(true).emit(plan, runs);
   FaceEmitter<double>(true).emit(plan, samples);
-  int mismatches = 0;
-  for (std::size_t k = 0; k < runs.positions.size(); ++k)
-    mismatches += !same_bits(runs.positions[k], samples.positions[k]) || !same_bits(runs.normals[k], samples.normals[k]);
-  EXPECT_EQ(mismatches, 0);
+  // Both paths round differently (forward_difference.h's bound: steps * 2^-52 * |P|); with
+  // control points of size 10 over 32 steps that is ~1e-13.
+  double position_error = 0, normal_error = 0;
+  for (std::size_t k = 0; k < runs.positions.size(); ++k) {
+    const Vec3r dp = runs.positions[k] - samples.positions[k], dn = runs.normals[k] - samples.normals[k];
+    position_error = std::max(position_error, std::sqrt(dot(dp, dp)));
+    normal_error = std::max(normal_error, std::sqrt(dot(dn, dn)));
+  }
+  EXPECT_LE(position_error, 1e-12);
+  EXPECT_LE(normal_error, 1e-10);
+  EXPECT_GT(runs.positions.back().x * runs.positions.back().x, 0.0) << "the last sample was written";
 }
 
 }  // namespace

@@ -12,7 +12,10 @@
 // In double, an `Out` that also has
 //   out.run(i, j, RowDifferences& d, count)  (samples i .. i+count-1 of row j, from d)
 // gets each patch's part of a row as one run instead, for tess/row_kernel.h to write in one
-// tight loop; the samples are the same.
+// tight loop. Runs are also forward-differenced from row to row: a row's start differences
+// along u are linear in the four column points, so they are cubics in v too, and stepping them
+// (RowStarts) replaces the per-row set-up, which dominates the small patches near an
+// extraordinary vertex. The samples agree with the per-sample path to rounding, not to the bit.
 #include <algorithm>
 #include <stdexcept>
 #include <type_traits>
@@ -41,9 +44,14 @@ class FaceEmitter {
     T h;
     CubicFd<T> column[4];       // C_a(v) = sum_b B_b(v) P[a][b]
     QuadraticFd<T> slope[4];    // C_a'(v)
+    RowStarts rows;             // runs only: the row's start differences, stepped along v
   };
 
+  template <class Out>
+  static constexpr bool kRuns = std::is_same_v<T, double> && requires(Out& o, RowDifferences& d) { o.run(0, 0, d, 0); };
+
   void start_columns(PatchState& s) const;
+  void start_rows(PatchState& s) const;
   void step_columns(PatchState& s) const;
   template <class Out>
   void emit_row(const PatchState& s, int j, int first_i, Out& out) const;
@@ -66,6 +74,32 @@ void FaceEmitter<T>::start_columns(PatchState& s) const {
   }
 }
 
+// Row-start differences of each v-difference of the columns: the map from column points to
+// row differences is linear, so applying it to the columns' k-th differences gives the k-th
+// difference of the row starts. The slopes are quadratic in v: their third difference is 0.
+template <class T>
+void FaceEmitter<T>::start_rows(PatchState& s) const {
+  if constexpr (std::is_same_v<T, double>) {
+    for (int k = 0; k < 4; ++k) {
+      Vec3<T> q[4], r[4];
+      for (int a = 0; a < 4; ++a) {
+        const CubicFd<T>& c = s.column[a];
+        const QuadraticFd<T>& sl = s.slope[a];
+        q[a] = k == 0 ? c.f : k == 1 ? c.d1 : k == 2 ? c.d2 : c.d3;
+        r[a] = k == 0 ? sl.f : k == 1 ? sl.d1 : k == 2 ? sl.d2 : Vec3<T>{};
+      }
+      const auto cq = bspline_coefficients(q);
+      QuadraticFd<T> du{};
+      CubicFd<T> dv{};
+      if (derivatives_) {
+        du = derivative_start(cq, s.h);
+        dv = cubic_start(bspline_coefficients(r), s.h);
+      }
+      s.rows.d[k] = RowDifferences::from(cubic_start(cq, s.h), du, dv);
+    }
+  }
+}
+
 template <class T>
 void FaceEmitter<T>::step_columns(PatchState& s) const {
   for (int a = 0; a < 4; ++a) {
@@ -77,6 +111,15 @@ void FaceEmitter<T>::step_columns(PatchState& s) const {
 template <class T>
 template <class Out>
 void FaceEmitter<T>::emit_row(const PatchState& s, int j, int first_i, Out& out) const {
+  const int i0 = s.patch->i0, n = s.patch->size;
+  if constexpr (kRuns<Out>) {
+    RowDifferences d = s.rows.d[0];
+    // The run starts after the samples a patch to the left already gave (at most its border).
+    const int skip = std::max(first_i - i0, 0);
+    for (int i = 0; i < skip; ++i) d.step();
+    if (skip <= n) out.run(i0 + skip, j, d, n + 1 - skip);
+    return;
+  }
   Vec3<T> q[4], r[4];
   for (int a = 0; a < 4; ++a) q[a] = s.column[a].f;
   const auto cq = bspline_coefficients(q);
@@ -87,15 +130,6 @@ void FaceEmitter<T>::emit_row(const PatchState& s, int j, int first_i, Out& out)
     for (int a = 0; a < 4; ++a) r[a] = s.slope[a].f;
     du = derivative_start(cq, s.h);
     dv = cubic_start(bspline_coefficients(r), s.h);
-  }
-  const int i0 = s.patch->i0, n = s.patch->size;
-  if constexpr (std::is_same_v<T, double> && requires(RowDifferences& d) { out.run(0, 0, d, 0); }) {
-    RowDifferences d = RowDifferences::from(pos, du, dv);
-    // The run starts after the samples a patch to the left already gave (at most its border).
-    const int skip = std::max(first_i - i0, 0);
-    for (int i = 0; i < skip; ++i) d.step();
-    if (skip <= n) out.run(i0 + skip, j, d, n + 1 - skip);
-    return;
   }
   for (int i = 0;; ++i) {
     if (i0 + i >= first_i) out.sample(i0 + i, j, pos.f, du.f, dv.f);
@@ -113,7 +147,7 @@ template <class Out>
 void FaceEmitter<T>::emit(const FacePlan& plan, Out& out, int row_begin, int row_end) {
   if (row_end < 0) row_end = plan.size + 1;
   states_.clear();
-  for (const auto& p : plan.patches) states_.push_back({&p, T(1.0 / p.size), {}, {}});
+  for (const auto& p : plan.patches) states_.push_back({&p, T(1.0 / p.size), {}, {}, {}});
   std::sort(states_.begin(), states_.end(), [](const PatchState& x, const PatchState& y) {
     return x.patch->i0 < y.patch->i0 || (x.patch->i0 == y.patch->i0 && x.patch->j0 < y.patch->j0);
   });
@@ -134,13 +168,19 @@ void FaceEmitter<T>::emit(const FacePlan& plan, Out& out, int row_begin, int row
     for (auto& s : states_) {
       const PlacedPatch& p = *s.patch;
       if (j < p.j0 || j > p.j0 + p.size) continue;
-      if (j == p.j0) start_columns(s);
+      if (j == p.j0) {
+        start_columns(s);
+        if constexpr (kRuns<Out>) start_rows(s);
+      }
       if (wanted && p.i0 + p.size >= cursor) {
         fill_points(j, cursor, p.i0);
         emit_row(s, j, cursor, out);
         cursor = p.i0 + p.size + 1;
       }
-      if (j < p.j0 + p.size) step_columns(s);
+      if (j < p.j0 + p.size) {
+        if constexpr (kRuns<Out>) step_rows(s.rows, derivatives_);
+        else step_columns(s);
+      }
     }
     if (!wanted) continue;
     fill_points(j, cursor, plan.size + 1);

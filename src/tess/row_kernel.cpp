@@ -107,6 +107,30 @@ void fd_row(RowDifferences& d, int count, Vec3r* positions, Vec3r* normals) {
   save(d.position[2], p2);
 }
 
+namespace {
+FDTESS_INLINE void add_lanes(Lane4* a, const Lane4* b, int count) {
+  for (int k = 0; k < count; ++k) {
+    V4 x, y;
+    load(x, a[k]);
+    load(y, b[k]);
+    x += y;
+    save(a[k], x);
+  }
+}
+}  // namespace
+
+__attribute__((target_clones("avx2", "default")))
+void step_rows(RowStarts& rows, bool tangents) {
+  for (int k = 0; k < 3; ++k) {
+    RowDifferences& a = rows.d[k];
+    const RowDifferences& b = rows.d[k + 1];
+    add_lanes(a.position, b.position, 4);
+    if (!tangents) continue;
+    add_lanes(a.du, b.du, 3);
+    add_lanes(a.dv, b.dv, 4);
+  }
+}
+
 void fd_row_reference(RowDifferences& d, int count, Vec3r* positions, Vec3r* normals) {
   for (int k = 0; k < count; ++k) {
     positions[k] = vec3(d.position[0]);

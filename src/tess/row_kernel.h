@@ -29,6 +29,16 @@ struct RowDifferences {
   void step();
 };
 
+// A row's start differences as cubics in v: d[0] is the current row's, d[k] their k-th
+// forward difference from one row to the next.
+struct RowStarts {
+  RowDifferences d[4];
+};
+
+// Moves `rows` to the next row: d[0] += d[1], d[1] += d[2], d[2] += d[3], member by member
+// (only the positions when `tangents` is false).
+void step_rows(RowStarts& rows, bool tangents);
+
 // fd_row writes each position and normal as one 32-byte store whose last 8 bytes fall on the
 // next element, so its outputs need this many Vec3r of room after the last sample.
 inline constexpr int kRowKernelSlack = 1;
