@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <optional>
 #include <set>
 #include <span>
@@ -25,6 +26,8 @@
 #include <utility>
 #include <vector>
 
+#include "io/mtl_reader.h"
+#include "io/obj_text.h"
 #include "util/error.h"
 
 namespace fdtess {
@@ -40,8 +43,6 @@ constexpr std::int64_t kMaxElements = std::numeric_limits<std::uint32_t>::max();
 // Up to this many corners, a face is checked for a repeated vertex pair by pair; above it, by
 // sorting a copy.
 constexpr std::size_t kPairwiseRepeatCheck = 16;
-
-bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\v' || c == '\f' || c == '\r'; }
 
 // The name used for the input in messages: InputError prints "<stdin>" for an empty name.
 std::string message_name(const std::string& source) { return source == "-" ? "" : source; }
@@ -120,56 +121,6 @@ bool LineReader::fill() {
   return got > 0;
 }
 
-// The whitespace-separated fields of one line; a field starting with '#' ends the line.
-class Fields {
- public:
-  explicit Fields(std::string_view line) : line_(line), rest_(line) {}
-
-  std::optional<std::string_view> next() {
-    std::size_t i = 0;
-    while (i < rest_.size() && is_blank(rest_[i])) ++i;
-    std::size_t j = i;
-    while (j < rest_.size() && !is_blank(rest_[j])) ++j;
-    const std::string_view field = rest_.substr(i, j - i);
-    rest_.remove_prefix(j);
-    if (field.empty() || field[0] == '#') {
-      rest_ = {};
-      return std::nullopt;
-    }
-    return field;
-  }
-  // 1-based column of a field returned by next(), for messages.
-  std::size_t column(std::string_view field) const {
-    return static_cast<std::size_t>(field.data() - line_.data()) + 1;
-  }
-
- private:
-  std::string_view line_, rest_;
-};
-
-// A whole field as a decimal number, as strtod reads it but independent of the locale
-// (a leading '+' is allowed, "3.1+e2" is not a number). Infinities and NaN are returned.
-std::optional<double> parse_number(std::string_view s) {
-  if (s.size() > 1 && s[0] == '+' && s[1] != '-' && s[1] != '+') s.remove_prefix(1);
-  const char* end = s.data() + s.size();
-  double value = 0;
-  auto [stop, ec] = std::from_chars(s.data(), end, value, std::chars_format::general);
-  if (stop != end) return std::nullopt;
-  if (ec == std::errc::result_out_of_range) {
-    // Underflow gives a denormal or zero, overflow an infinity, as strtod does.
-    long double wide = 0;
-    auto [wide_stop, wide_ec] = std::from_chars(s.data(), end, wide, std::chars_format::general);
-    if (wide_stop != end || wide_ec != std::errc()) return std::nullopt;
-    if (std::fabs(wide) > std::numeric_limits<double>::max()) {
-      return wide > 0 ? std::numeric_limits<double>::infinity()
-                      : -std::numeric_limits<double>::infinity();
-    }
-    return static_cast<double>(wide);
-  }
-  if (ec != std::errc()) return std::nullopt;
-  return value;
-}
-
 std::optional<std::int64_t> parse_integer(std::string_view s) {
   if (s.size() > 1 && s[0] == '+' && s[1] != '-' && s[1] != '+') s.remove_prefix(1);
   std::int64_t value = 0;
@@ -198,7 +149,8 @@ struct Tag {
 
 class ObjParser {
  public:
-  explicit ObjParser(const std::string& source) : file_(message_name(source)) {
+  ObjParser(const std::string& source, const ObjOptions& options)
+      : file_(message_name(source)), options_(options) {
     soup_.source = source;
   }
   void parse_line(std::string_view line, std::size_t number);
@@ -230,8 +182,13 @@ class ObjParser {
   std::uint32_t tag_index(std::int64_t value, Ref kind);
   std::size_t count_of(Ref kind) const;
   std::string describe_pending(const PendingRef& ref) const;
+  void parse_mtllib(Fields& fields);
+  void load_mtl(const std::filesystem::path& path);
+  void parse_usemtl(Fields& fields);
+  void resolve_materials();
 
   std::string file_;
+  ObjOptions options_;
   PolygonSoup soup_;
   std::size_t line_ = 0;
   std::size_t normals_ = 0;
@@ -239,6 +196,14 @@ class ObjParser {
   std::vector<std::uint32_t> corners_, corner_uvs_;  // the face being read
   std::optional<std::pair<bool, std::size_t>> uv_faces_;  // (faces have vt, line of the first)
   std::set<std::string, std::less<>> warned_tags_;
+  // Materials: mtllib files are read when named; usemtl names are collected as they come
+  // (a name may be defined by a later mtllib), face_material holds indices into
+  // usemtl_names_ until finish() maps them to materials.
+  std::set<std::string, std::less<>> mtl_files_;
+  std::map<std::string, std::uint32_t, std::less<>> material_index_;
+  std::vector<std::pair<std::string, std::size_t>> usemtl_names_;  // (name, line of first use)
+  std::map<std::string, std::uint32_t, std::less<>> usemtl_index_;
+  std::uint32_t usemtl_ = kNoMaterial;  // the usemtl_names_ entry of the faces being read
 };
 
 // Rejects text no OBJ writer makes: control characters (binary data or UTF-16 text).
@@ -272,9 +237,9 @@ void ObjParser::parse_line(std::string_view line, std::size_t number) {
 
 bool is_ignored_statement(std::string_view k) {
   static constexpr std::string_view kIgnored[] = {
-      "o",      "g",    "s",        "usemtl",  "mtllib",     "l",          "p",
-      "vp",     "mg",   "lod",      "bevel",   "c_interp",   "d_interp",   "maplib",
-      "usemap", "shadow_obj", "trace_obj"};
+      "o",      "g",    "s",        "l",       "p",          "vp",         "mg",
+      "lod",    "bevel", "c_interp", "d_interp", "maplib",   "usemap",     "shadow_obj",
+      "trace_obj"};
   return std::find(std::begin(kIgnored), std::end(kIgnored), k) != std::end(kIgnored);
 }
 
@@ -303,6 +268,10 @@ void ObjParser::parse_statement(std::string_view keyword, Fields& fields) {
     parse_face(fields);
   } else if (keyword == "t") {
     parse_tag(fields);
+  } else if (keyword == "mtllib") {
+    parse_mtllib(fields);
+  } else if (keyword == "usemtl") {
+    parse_usemtl(fields);
   } else if (is_free_form_statement(keyword)) {
     fail("free-form geometry ('" + std::string(keyword) + "') is not supported");
   } else if (!is_ignored_statement(keyword)) {
@@ -356,6 +325,7 @@ void ObjParser::parse_face(Fields& fields) {
   soup_.face_offsets.push_back(static_cast<std::uint32_t>(soup_.face_vertices.size()));
   soup_.corner_uv.insert(soup_.corner_uv.end(), corner_uvs_.begin(), corner_uvs_.end());
   soup_.face_origin.push_back("line " + std::to_string(line_));
+  if (!usemtl_names_.empty()) soup_.face_material.push_back(usemtl_);
 }
 
 // One corner: v, v/vt, v//vn or v/vt/vn.
@@ -646,7 +616,111 @@ PolygonSoup ObjParser::finish(std::size_t lines) {
                                       std::to_string(soup_.positions.size()) + " vertices)");
   }
   if (soup_.corner_uv.empty()) soup_.uvs.clear();  // vt lines no face uses
+  resolve_materials();
   return std::move(soup_);
+}
+
+// True when `path` is absolute or resolves (through "..", symbolic links) outside `folder`.
+bool outside(const std::filesystem::path& folder, const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  const fs::path base = folder.empty() ? fs::path(".") : folder;
+  std::error_code ec;
+  const fs::path root = fs::weakly_canonical(base, ec);
+  const fs::path target = fs::weakly_canonical(path, ec);
+  if (ec) return false;  // cannot be resolved: opening it fails with its own message
+  const fs::path relative = target.lexically_relative(root);
+  return relative.empty() || *relative.begin() == "..";
+}
+
+// `mtllib file...`: several names, or one name with spaces when the whole rest names a file.
+// Relative names are relative to the OBJ's folder (the current folder for standard input).
+void ObjParser::parse_mtllib(Fields& fields) {
+  namespace fs = std::filesystem;
+  const fs::path folder = soup_.source == "-" ? fs::path() : fs::path(soup_.source).parent_path();
+  Fields names = fields;
+  const std::string whole(fields.rest());
+  if (whole.empty()) fail("mtllib needs a file name");
+  std::vector<std::string> files;
+  std::error_code ec;
+  if (whole.find_first_of(" \t") != whole.npos && fs::is_regular_file(folder / whole, ec)) {
+    files.push_back(whole);
+  } else {
+    while (const auto name = names.next()) files.emplace_back(*name);
+  }
+  for (const std::string& file : files) {
+    const fs::path path = fs::path(file).is_absolute() ? fs::path(file) : folder / file;
+    if (!mtl_files_.insert(path.lexically_normal().string()).second) continue;
+    if (!options_.allow_external_paths && outside(folder, path)) {
+      warn("mtllib " + path.string() +
+           " is outside the OBJ's folder; not read (--allow-external-paths allows it)");
+      continue;
+    }
+    load_mtl(path);
+  }
+}
+
+// Reads one material library; a missing one is a warning (the surface does not need it),
+// a malformed one an InputError naming the .mtl file.
+void ObjParser::load_mtl(const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto type = std::filesystem::status(path, ec).type();
+  if (type != std::filesystem::file_type::regular && type != std::filesystem::file_type::not_found) {
+    // A device or FIFO could block or never end.
+    warn("mtllib " + path.string() + " is not a regular file; not read");
+    return;
+  }
+  errno = 0;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    warn("mtllib " + path.string() + ": cannot open (" + std::strerror(errno ? errno : ENOENT) +
+         "); its materials are missing");
+    return;
+  }
+  MtlLibrary library = read_mtl(in, path.string());
+  for (SoupMaterial& material : library.materials) {
+    const auto index = static_cast<std::uint32_t>(soup_.materials.size());
+    if (material_index_.emplace(material.name, index).second) {
+      soup_.materials.push_back(std::move(material));
+    } else {
+      warn("material '" + material.name + "' of " + path.string() +
+           " is defined by an earlier mtllib too; the first definition is kept");
+    }
+  }
+  for (std::string& w : library.warnings) soup_.warnings.push_back(std::move(w));
+}
+
+// `usemtl name`: the faces that follow use it. An empty name means no material.
+void ObjParser::parse_usemtl(Fields& fields) {
+  const std::string name(fields.rest());
+  if (usemtl_names_.empty()) soup_.face_material.assign(soup_.faces(), kNoMaterial);
+  if (name.empty()) {
+    usemtl_ = kNoMaterial;
+    if (usemtl_names_.empty()) usemtl_names_.emplace_back("", line_);  // marks "usemtl seen"
+    return;
+  }
+  const auto [it, added] =
+      usemtl_index_.emplace(name, static_cast<std::uint32_t>(usemtl_names_.size()));
+  if (added) usemtl_names_.emplace_back(name, line_);
+  usemtl_ = it->second;
+}
+
+// Maps face_material from usemtl names to materials, once every mtllib is read.
+void ObjParser::resolve_materials() {
+  std::vector<std::uint32_t> to_material(usemtl_names_.size(), kNoMaterial);
+  for (std::size_t i = 0; i < usemtl_names_.size(); ++i) {
+    const auto& [name, line] = usemtl_names_[i];
+    if (name.empty()) continue;
+    if (const auto it = material_index_.find(name); it != material_index_.end()) {
+      to_material[i] = it->second;
+    } else {
+      soup_.warnings.push_back((file_.empty() ? "<stdin>" : file_) + ":line " +
+                               std::to_string(line) + ": usemtl '" + name.substr(0, 80) +
+                               "': no mtllib file defines this material; its faces have none");
+    }
+  }
+  for (std::uint32_t& m : soup_.face_material) {
+    if (m != kNoMaterial) m = to_material[m];
+  }
 }
 
 // True when a line's last non-blank character is a continuation backslash.
@@ -662,10 +736,10 @@ void drop_continuation(std::string& line) {
 
 }  // namespace
 
-PolygonSoup read_obj(std::istream& in, const std::string& source_name) {
+PolygonSoup read_obj(std::istream& in, const std::string& source_name, const ObjOptions& options) {
   const std::string file = message_name(source_name);
   LineReader reader(in, file);
-  ObjParser parser(source_name);
+  ObjParser parser(source_name, options);
   std::string joined;
   std::string_view line;
   while (reader.next(line)) {
@@ -685,14 +759,14 @@ PolygonSoup read_obj(std::istream& in, const std::string& source_name) {
   return parser.finish(reader.number());
 }
 
-PolygonSoup read_obj_file(const std::string& path) {
+PolygonSoup read_obj_file(const std::string& path, const ObjOptions& options) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw InputError(path, "", std::string("cannot open: ") + std::strerror(EISDIR));
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
-  return read_obj(in, path);
+  return read_obj(in, path, options);
 }
 
 }  // namespace fdtess

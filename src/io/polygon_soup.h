@@ -25,6 +25,19 @@ struct CornerTag {  // `t corner`: a vertex with sharpness
 // Boundary interpolation as OpenSubdiv names it (Sdc::Options::VtxBoundaryInterpolation).
 enum class BoundaryMode { kEdgeOnly, kEdgeAndCorner };
 
+// A material of an OBJ's `mtllib` files: only what a glTF metallic-roughness material can carry
+// without guessing. Each field is empty when the .mtl file does not give it.
+struct SoupMaterial {
+  std::string name;                               // as `newmtl` names it
+  std::optional<std::array<double, 3>> diffuse;   // Kd
+  std::optional<double> dissolve;                 // d (or 1 - Tr)
+  std::optional<std::string> diffuse_map;  // map_Kd's file name, resolved relative to the .mtl's
+                                           // folder (options like -s/-o skipped)
+};
+
+// face_material's entry for a face that has no material.
+inline constexpr std::uint32_t kNoMaterial = 0xFFFFFFFF;
+
 struct PolygonSoup {
   std::string source;  // the file name as the user gave it ("-" for standard input)
 
@@ -46,6 +59,14 @@ struct PolygonSoup {
   std::vector<std::uint32_t> holes;  // `t hole`: face indices
   std::optional<BoundaryMode> boundary_tag;  // `t interpolateboundary`, if the file says
   std::optional<std::string> crease_method;  // `t creasemethod`, if the file says
+
+  // Materials from the OBJ's mtllib files, in order of first `newmtl` (a name defined again
+  // keeps its first definition).
+  std::vector<SoupMaterial> materials;
+  // Empty when the OBJ has no usemtl; else one per face: an index into `materials`, or
+  // kNoMaterial (faces before any usemtl, or after a usemtl naming a material no mtl file
+  // defines, which is also a warning).
+  std::vector<std::uint32_t> face_material;
 
   // Where each face came from, for messages: a line number for OBJ, or "mesh M primitive P"
   // for glTF. One entry per face.

@@ -83,7 +83,7 @@ class PrefixedStreambuf : public std::streambuf {
 
 PolygonSoup read_stream(std::istream& in, InputFormat format, const std::string& name,
                         bool allow_external_paths) {
-  if (format == InputFormat::kObj) return read_obj(in, name);
+  if (format == InputFormat::kObj) return read_obj(in, name, ObjOptions{allow_external_paths});
   const GltfContainer container =
       format == InputFormat::kGlb ? GltfContainer::kBinary : GltfContainer::kJson;
   return read_gltf(in, GltfSource{name, "", container, allow_external_paths});
@@ -129,11 +129,11 @@ PolygonSoup read_input(const std::string& path, const ReadOptions& options) {
   std::optional<InputFormat> format = options.format ? options.format : format_from_extension(path);
   if (!format) format = sniff_file(path);
   switch (*format) {
-    case InputFormat::kObj: return read_obj_file(path);
+    case InputFormat::kObj: return read_obj_file(path, ObjOptions{external});
     case InputFormat::kGltf: return read_gltf_file(path, GltfContainer::kJson, external);
     case InputFormat::kGlb: return read_gltf_file(path, GltfContainer::kBinary, external);
   }
-  return read_obj_file(path);
+  return read_obj_file(path, ObjOptions{external});
 }
 
 }  // namespace fdtess
