@@ -38,3 +38,5 @@ add_test(NAME render_boxtextured
           --input ${CMAKE_CURRENT_SOURCE_DIR}/data/io/gltf/BoxTextured.glb
           --work ${CMAKE_CURRENT_BINARY_DIR}/render_boxtextured --depth 3 ${FDTESS_RENDER_FLAGS})
 set_tests_properties(render_boxtextured PROPERTIES TIMEOUT 600)
+# compare.mjs's metrics on images small enough to check by hand; no browser.
+add_test(NAME render_compare_metrics COMMAND node --test ${CMAKE_CURRENT_SOURCE_DIR}/render/compare_test.mjs)
