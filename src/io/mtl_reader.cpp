@@ -90,7 +90,10 @@ void MtlParser::parse_line(std::string_view line, std::size_t number) {
   const bool read = *keyword == "Kd" || *keyword == "d" || *keyword == "Tr" || *keyword == "map_Kd";
   if (!read) return;
   if (!current_) {
-    if (!warned_orphan_) warn("'" + std::string(*keyword) + "' before any newmtl is ignored");
+    // Built by appending: GCC 12 warns (-Wrestrict, falsely) on "'" + std::string here.
+    std::string message(1, '\'');
+    message.append(*keyword).append("' before any newmtl is ignored");
+    if (!warned_orphan_) warn(message);
     warned_orphan_ = true;
     return;
   }
