@@ -122,8 +122,18 @@ void SplitTemplates::reserve() {
   if (entries_.capacity() != 0) return;
   cache_.reserve(kCacheRows, kCacheWeights, kCacheQuads, kCachePoints, kCacheKeyWords);
   entries_.reserve(kMaxTemplates);
+  next_.reserve(kMaxTemplates);
   table_hash_.assign(kTableSize, 0);
   table_entry_.assign(kTableSize, 0);
+}
+
+const SplitTemplate* SplitTemplates::find(const LocalMesh& mesh, int quad, const SplitTemplate* parent, int child) {
+  const bool cached_parent = parent != nullptr && parent->store == &cache_;
+  const std::size_t p = cached_parent ? static_cast<std::size_t>(parent - entries_.data()) : 0;
+  if (cached_parent && next_[p][child] >= 0) return &entries_[next_[p][child]];
+  const SplitTemplate* t = find(mesh, quad);
+  if (cached_parent && t != nullptr && t->store == &cache_) next_[p][child] = static_cast<std::int32_t>(t - entries_.data());
+  return t;
 }
 
 const SplitTemplate* SplitTemplates::find(const LocalMesh& mesh, int quad) {
@@ -171,6 +181,7 @@ const SplitTemplate* SplitTemplates::store_built() {
   append(cache_.point_crease, scratch_.point_crease);
   append(cache_.keys, scratch_.keys);
   entries_.push_back(t);
+  next_.push_back({-1, -1, -1, -1});
   return &entries_.back();
 }
 

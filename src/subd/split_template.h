@@ -77,6 +77,9 @@ class SplitTemplates {
   // most 65,535 points). Valid until the next call. Returns null when the splitter fails
   // (an incomplete ring), as split_face does.
   const SplitTemplate* find(const LocalMesh& mesh, int quad);
+  // The same, for a neighbourhood that is child `child` of a split by template `parent`: its
+  // topology follows from the parent's, so the answer is remembered and the lookup skipped.
+  const SplitTemplate* find(const LocalMesh& mesh, int quad, const SplitTemplate* parent, int child);
 
   std::size_t cached() const { return entries_.size(); }
 
@@ -94,6 +97,7 @@ class SplitTemplates {
   std::vector<std::uint32_t> key_;  // the topology being looked up
   TemplateStore cache_;
   std::vector<SplitTemplate> entries_;
+  std::vector<std::array<std::int32_t, 4>> next_;  // per entry: each child's entry, or -1
   std::vector<std::uint64_t> table_hash_;  // open addressing: hash, and entry index + 1 (0: empty)
   std::vector<std::uint32_t> table_entry_;
   // The template being built, in its own store: kept for one use when the cache is full.

@@ -30,7 +30,10 @@ namespace fdtess {
 template <class T>
 class FaceEmitter {
  public:
-  explicit FaceEmitter(bool derivatives) : derivatives_(derivatives) { states_.reserve(kMaxPlacedPatches); }
+  explicit FaceEmitter(bool derivatives) : derivatives_(derivatives) {
+    states_.reserve(kMaxPlacedPatches);
+    order_.reserve(kMaxPlacedPatches);
+  }
 
   // Emits rows [row_begin, row_end) of the face (all of them by default). Rows before
   // row_begin are stepped through, not skipped, so every row comes out bit-identical to a
@@ -58,6 +61,7 @@ class FaceEmitter {
 
   bool derivatives_;
   std::vector<PatchState> states_;
+  std::vector<const PlacedPatch*> order_;
 };
 
 template <class T>
@@ -146,11 +150,17 @@ template <class T>
 template <class Out>
 void FaceEmitter<T>::emit(const FacePlan& plan, Out& out, int row_begin, int row_end) {
   if (row_end < 0) row_end = plan.size + 1;
-  states_.clear();
-  for (const auto& p : plan.patches) states_.push_back({&p, T(1.0 / p.size), {}, {}, {}});
-  std::sort(states_.begin(), states_.end(), [](const PatchState& x, const PatchState& y) {
-    return x.patch->i0 < y.patch->i0 || (x.patch->i0 == y.patch->i0 && x.patch->j0 < y.patch->j0);
+  // Sorted as pointers: a PatchState is over a kilobyte, too big to move around in a sort.
+  order_.clear();
+  for (const auto& p : plan.patches) order_.push_back(&p);
+  std::sort(order_.begin(), order_.end(), [](const PlacedPatch* x, const PlacedPatch* y) {
+    return x->i0 < y->i0 || (x->i0 == y->i0 && x->j0 < y->j0);
   });
+  states_.resize(order_.size());
+  for (std::size_t k = 0; k < order_.size(); ++k) {
+    states_[k].patch = order_[k];
+    states_[k].h = T(1.0 / order_[k]->size);
+  }
   std::size_t point = 0;
   const auto& points = plan.points;
   // Fills lattice positions [cursor, end) of row j from the limit-mask points.

@@ -92,7 +92,7 @@ FacePlanner::Frame FacePlanner::child_frame(const Frame& parent, int k) const {
 }
 
 bool FacePlanner::split_by_template(const LocalMesh& mesh, const Work& item, FacePlan& out) {
-  const SplitTemplate* split = templates_.find(mesh, item.quad);
+  const SplitTemplate* split = templates_.find(mesh, item.quad, item.parent, item.child);
   if (split == nullptr) return false;
   int pending = 0;
   ControlGrid grid;
@@ -110,7 +110,7 @@ bool FacePlanner::split_by_template(const LocalMesh& mesh, const Work& item, Fac
       add_corner_points(child, c.quad, cf, out);
       continue;
     }
-    pending_work_[pending++] = {-1, c.quad, cf, item.depth - 1};
+    pending_work_[pending++] = {-1, c.quad, cf, item.depth - 1, split, k};
   }
   // `mesh` is the parent's slot: only now, with every child computed, may it be reused.
   int reusable = item.slot;

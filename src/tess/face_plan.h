@@ -77,6 +77,8 @@ class FacePlanner {
     int quad;
     Frame frame;
     int depth;
+    const SplitTemplate* parent = nullptr;  // the template that made this neighbourhood, if one did
+    int child = 0;                          // and which of its children it is
   };
 
   bool split_once(const LocalMesh& mesh, const Work& item, FacePlan& out);
