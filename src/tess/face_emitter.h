@@ -156,8 +156,10 @@ void FaceEmitter<T>::emit(const FacePlan& plan, Out& out, int row_begin, int row
   std::sort(order_.begin(), order_.end(), [](const PlacedPatch* x, const PlacedPatch* y) {
     return x->i0 < y->i0 || (x->i0 == y->i0 && x->j0 < y->j0);
   });
-  states_.resize(order_.size());
-  for (std::size_t k = 0; k < order_.size(); ++k) {
+  // Never shrunk: growing back would value-initialise kilobytes per state on every face.
+  const std::size_t active = order_.size();
+  if (states_.size() < active) states_.resize(active);
+  for (std::size_t k = 0; k < active; ++k) {
     states_[k].patch = order_[k];
     states_[k].h = T(1.0 / order_[k]->size);
   }
@@ -175,7 +177,8 @@ void FaceEmitter<T>::emit(const FacePlan& plan, Out& out, int row_begin, int row
   for (int j = 0; j < row_end; ++j) {
     const bool wanted = j >= row_begin;
     int cursor = 0;
-    for (auto& s : states_) {
+    for (std::size_t k = 0; k < active; ++k) {
+      PatchState& s = states_[k];
       const PlacedPatch& p = *s.patch;
       if (j < p.j0 || j > p.j0 + p.size) continue;
       if (j == p.j0) {
