@@ -198,6 +198,19 @@ std::uint64_t LatticeNumbering::FaceIndices::index(int i, int j) const {
   return corner_[j == 0 ? (i == 0 ? 0 : 1) : (i == 0 ? 3 : 2)];
 }
 
+void LatticeNumbering::FaceIndices::row(int j, std::uint64_t* out) const {
+  const int n = numbering_.n_;
+  if (j == 0 || j == n) {
+    for (int i = 0; i <= n; ++i) out[i] = index(i, j);
+    return;
+  }
+  out[0] = index(0, j);
+  out[n] = index(n, j);
+  if (n < 2) return;
+  const std::uint64_t first = numbering_.index_of_owned(face_, 1, j);
+  for (int i = 1; i < n; ++i) out[i] = first + static_cast<std::uint64_t>(i - 1);
+}
+
 std::vector<FaceRange> split_faces(
     const QuadMesh& quads, int size,
     const std::function<bool(std::uint64_t vertices, std::uint64_t triangles)>& fits) {

@@ -80,6 +80,9 @@ class LatticeNumbering {
    public:
     FaceIndices(const LatticeNumbering& numbering, std::uint32_t f);
     std::uint64_t index(int i, int j) const;
+    // index(i, j) for i = 0..N into out[0..N]: inside the face a row's samples are numbered
+    // one after the other, so only its two ends and its first inner sample are looked up.
+    void row(int j, std::uint64_t* out) const;
 
    private:
     struct EdgeRef {       // where the samples inside edge k live

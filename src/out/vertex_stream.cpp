@@ -33,14 +33,31 @@ class SelectingSink : public SampleSink {
   }
   void samples(const SampleSpan& s) override {
     const int n = numbering_.size();
-    for (int k = 0; k < s.count; ++k) {
+    const UvOrigin origin = out_.uv_origin();
+    auto keep = [&](int k) {
       const int i = s.first + k;
-      const bool keep = import_ ? LatticeNumbering::on_elements(import_, n, i, s.row)
-                                : numbering_.owns(s.face, i, s.row);
-      if (!keep) continue;
-      run_.push_back(float_vertex(s, k, out_.uv_origin()));
+      return import_ ? LatticeNumbering::on_elements(import_, n, i, s.row) : numbering_.owns(s.face, i, s.row);
+    };
+    auto push = [&](int k) {
+      run_.push_back(float_vertex(s, k, origin));
       if (run_.size() == kRunCapacity) flush();
+    };
+    // Inside a face's own range every inner sample of an inner row is its own: only the row's
+    // two ends need the ownership test.
+    const bool own_inner = import_ == 0 && s.row > 0 && s.row < n && !numbering_.is_hole(s.face);
+    if (!own_inner) {
+      for (int k = 0; k < s.count; ++k)
+        if (keep(k)) push(k);
+      return;
     }
+    int k = 0, last = s.count;
+    if (s.first == 0) {
+      if (keep(0)) push(0);
+      k = 1;
+    }
+    if (s.first + s.count - 1 == n) --last;
+    for (; k < last; ++k) push(k);
+    if (last < s.count && keep(last)) push(last);
   }
   // Vertices selected elsewhere (OwnedSamples), after those held.
   void pass_on(std::span<const FloatVertex> run) {
@@ -85,6 +102,15 @@ class OwnedSamples : public ChunkSink {
     ++faces_begun;
   }
   void samples(const SampleSpan& s) override {
+    const int n = numbering_.size();
+    // As SelectingSink: inner samples of an inner row are the face's own.
+    if (s.row > 0 && s.row < n && !numbering_.is_hole(s.face)) {
+      for (int k = 0; k < s.count; ++k) {
+        const int i = s.first + k;
+        if ((i > 0 && i < n) || numbering_.owns(s.face, i, s.row)) run.push_back(float_vertex(s, k, origin_));
+      }
+      return;
+    }
     for (int k = 0; k < s.count; ++k)
       if (numbering_.owns(s.face, s.first + k, s.row))
         run.push_back(float_vertex(s, k, origin_));
@@ -115,25 +141,6 @@ void run_range_in_parallel(const Tessellator& tessellator, const LatticeNumberin
 }
 
 }  // namespace
-
-FloatVertex float_vertex(const SampleSpan& s, int k, UvOrigin origin) {
-  const Vec3r& p = s.positions[k];
-  FloatVertex v{{float(p.x), float(p.y), float(p.z)}, {0, 0, 1}, {0, 0}};
-  if (s.normals) {
-    const Vec3r& n = s.normals[k];
-    if (n.x != 0 || n.y != 0 || n.z != 0) {
-      v.normal[0] = float(n.x);
-      v.normal[1] = float(n.y);
-      v.normal[2] = float(n.z);
-    }
-  }
-  if (s.uvs) {
-    const Vec2r& uv = s.uvs[k];
-    v.uv[0] = float(uv.x);
-    v.uv[1] = float(origin == UvOrigin::kTop ? 1 - uv.y : uv.y);
-  }
-  return v;
-}
 
 void Bounds::add(std::span<const FloatVertex> run) {
   for (const FloatVertex& v : run) {
@@ -187,17 +194,6 @@ std::uint64_t run_vertex_pass(const Tessellator& tessellator, const LatticeNumbe
     throw std::logic_error("vertex pass wrote " + std::to_string(sink.written()) + " vertices, " +
                            std::to_string(numbering.vertex_count()) + " expected");
   return sink.written();
-}
-
-void store_vertex_le(unsigned char* p, const FloatVertex& v, bool uvs) {
-  const float f[8] = {v.position[0], v.position[1], v.position[2], v.normal[0],
-                      v.normal[1],   v.normal[2],   v.uv[0],       v.uv[1]};
-  const int floats = uvs ? 8 : 6;
-  for (int a = 0; a < floats; ++a) {
-    std::uint32_t bits;
-    std::memcpy(&bits, &f[a], 4);
-    store_le32(p + 4 * a, bits);
-  }
 }
 
 }  // namespace fdtess

@@ -4,7 +4,9 @@
 // face, as global indices, by formula). Faces share samples as Tessellator::welding_mesh()
 // says: with texture coordinates, a sample on a UV seam is a vertex per side.
 #include <array>
+#include <bit>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <span>
@@ -35,7 +37,25 @@ inline std::uint64_t vertex_bytes(bool uvs) { return uvs ? kVertexUvBytes : kVer
 // Sample k of a span as a vertex: rounded to float; +Z where the normal is missing or zero (a
 // degenerate point), since glTF requires unit normals; v flipped for a kTop format, in double,
 // so that 1 - v of a v read from glTF gives back its float exactly.
-FloatVertex float_vertex(const SampleSpan& span, int k, UvOrigin origin);
+// Inline: it runs once per written vertex.
+inline FloatVertex float_vertex(const SampleSpan& s, int k, UvOrigin origin) {
+  const Vec3r& p = s.positions[k];
+  FloatVertex v{{float(p.x), float(p.y), float(p.z)}, {0, 0, 1}, {0, 0}};
+  if (s.normals) {
+    const Vec3r& n = s.normals[k];
+    if (n.x != 0 || n.y != 0 || n.z != 0) {
+      v.normal[0] = float(n.x);
+      v.normal[1] = float(n.y);
+      v.normal[2] = float(n.z);
+    }
+  }
+  if (s.uvs) {
+    const Vec2r& uv = s.uvs[k];
+    v.uv[0] = float(uv.x);
+    v.uv[1] = float(origin == UvOrigin::kTop ? 1 - uv.y : uv.y);
+  }
+  return v;
+}
 
 // Receives the vertices of the vertex pass, in index order, in runs.
 class VertexWriter {
@@ -106,9 +126,9 @@ void for_each_quad_in_rows(const LatticeNumbering& numbering, std::uint32_t face
   if (numbering.is_hole(face)) return;  // a hole has no quads
   const int n = numbering.size();
   const LatticeNumbering::FaceIndices indices(numbering, face);
-  for (int i = 0; i <= n; ++i) below[i] = indices.index(i, row_begin);
+  indices.row(row_begin, below.data());
   for (int j = row_begin; j < row_end; ++j) {
-    for (int i = 0; i <= n; ++i) above[i] = indices.index(i, j + 1);
+    indices.row(j + 1, above.data());
     for (int i = 0; i < n; ++i) quad(below[i], below[i + 1], above[i + 1], above[i]);
     below.swap(above);
   }
@@ -128,15 +148,37 @@ void for_each_quad(const LatticeNumbering& numbering, const std::function<bool()
   }
 }
 
-// Little-endian stores, whatever the host.
+// Little-endian stores, whatever the host (a plain copy on a little-endian one).
 inline void store_le32(unsigned char* p, std::uint32_t v) {
-  for (int k = 0; k < 4; ++k) p[k] = static_cast<unsigned char>(v >> (8 * k));
+  if constexpr (std::endian::native == std::endian::little) {
+    std::memcpy(p, &v, 4);
+  } else {
+    for (int k = 0; k < 4; ++k) p[k] = static_cast<unsigned char>(v >> (8 * k));
+  }
 }
 inline void store_le16(unsigned char* p, std::uint16_t v) {
-  p[0] = static_cast<unsigned char>(v);
-  p[1] = static_cast<unsigned char>(v >> 8);
+  if constexpr (std::endian::native == std::endian::little) {
+    std::memcpy(p, &v, 2);
+  } else {
+    p[0] = static_cast<unsigned char>(v);
+    p[1] = static_cast<unsigned char>(v >> 8);
+  }
 }
-// FloatVertex as 24 little-endian bytes (position, normal), or 32 with `uvs` (then u, v).
-void store_vertex_le(unsigned char* p, const FloatVertex& v, bool uvs);
+// FloatVertex as 24 little-endian bytes (position, normal), or 32 with `uvs` (then u, v):
+// FloatVertex's own layout, so a little-endian host copies it.
+inline void store_vertex_le(unsigned char* p, const FloatVertex& v, bool uvs) {
+  if constexpr (std::endian::native == std::endian::little) {
+    std::memcpy(p, &v, uvs ? kVertexUvBytes : kVertexBytes);
+  } else {
+    const float f[8] = {v.position[0], v.position[1], v.position[2], v.normal[0],
+                        v.normal[1],   v.normal[2],   v.uv[0],       v.uv[1]};
+    const int floats = uvs ? 8 : 6;
+    for (int a = 0; a < floats; ++a) {
+      std::uint32_t bits;
+      std::memcpy(&bits, &f[a], 4);
+      store_le32(p + 4 * a, bits);
+    }
+  }
+}
 
 }  // namespace fdtess
