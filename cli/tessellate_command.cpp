@@ -47,12 +47,6 @@ void print_warnings(const PolygonSoup& soup) {
   for (const std::string& w : soup.warnings) std::cerr << "fdtess: warning: " << w << "\n";
 }
 
-std::uint64_t peak_rss_bytes() {
-  struct rusage usage {};
-  getrusage(RUSAGE_SELF, &usage);
-  return static_cast<std::uint64_t>(usage.ru_maxrss) * 1024;  // Linux reports KiB
-}
-
 void print_stats(const ControlMesh& control, const Tessellator& tessellator, int depth,
                  BoundaryMode boundary, UvMode uv, const WriteResult& written, double seconds) {
   TopologyOptions topology;
@@ -102,9 +96,16 @@ void say_plan(const TessellateOptions& options, const Tessellator& tessellator) 
 
 }  // namespace
 
+std::uint64_t peak_rss_bytes() {
+  struct rusage usage {};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<std::uint64_t>(usage.ru_maxrss) * 1024;  // Linux reports KiB
+}
+
 int run_tessellate(const TessellateOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const OutputFormat format = output_format(options);
+  if (converts_asset(options, format)) return run_asset_conversion(options, format);
   ReadOptions read;
   if (!options.input_format.empty()) read.format = parse_input_format(options.input_format);
   read.allow_external_paths = options.allow_external_paths;

@@ -36,11 +36,25 @@ struct TessellateOptions {
   bool verbose = false;                  // a line on stderr per stage
   ProgressMode progress = ProgressMode::kAuto;  // a bar over the faces written
   DracoFlags draco;                      // --draco and its settings (glb and gltf only)
+  bool copy_images = false;              // asset conversion: copy image files beside the output
+  bool single_mesh = false;              // glTF input: one merged mesh instead of the asset
 };
 
 // Runs `tessellate`. Returns the exit code; throws InputError, UsageError or OutputError. A reader
 // that closed the output (EPIPE) ends the run with kOutputError and no message; SIGINT or SIGTERM
 // while writing removes the partial output and returns kInterrupted.
 int run_tessellate(const TessellateOptions& options);
+
+// The process's peak resident memory so far, for --stats.
+std::uint64_t peak_rss_bytes();
+
+// Whether `tessellate` converts the input as an asset (cli/asset_run.cpp): a glTF or GLB input
+// (by --input-format, the extension or the content) to glb or gltf output, unless --draco or
+// --single-mesh asks for one merged mesh.
+bool converts_asset(const TessellateOptions& options, OutputFormat format);
+
+// `tessellate` for an asset (src/asset/asset_conversion.h). Returns the exit code as
+// run_tessellate does.
+int run_asset_conversion(const TessellateOptions& options, OutputFormat format);
 
 }  // namespace fdtess::cli

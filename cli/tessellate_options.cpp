@@ -54,6 +54,12 @@ CLI::App& add_tessellate_options(CLI::App& app, TessellateFlags& flags) {
                   "Refuse an output predicted to be larger (default 16GiB; units such as 500MB, "
                   "2GiB)")
       ->transform(CLI::AsSizeValue(true));
+  group.add_flag("--copy-images", o.copy_images,
+                 "glTF asset conversion: copy image files beside the output (default: refer to "
+                 "them relative to it)");
+  group.add_flag("--single-mesh", o.single_mesh,
+                 "glTF input: write every primitive as one merged mesh, without the asset's "
+                 "scene, materials and textures");
   group.add_flag("--stats", o.stats, "Print one JSON object of counts, time and memory per input");
   group.add_flag("-q,--quiet", o.quiet, "Print no warnings");
   add_draco_options(group, o.draco);

@@ -7,6 +7,7 @@
 // corner. tinygltf parses JSON and loads buffers; every index and range it leaves unchecked is
 // checked here before use.
 #include "io/gltf_reader.h"
+#include "io/gltf_document.h"
 
 #include "io/tinygltf_config.h"
 
@@ -23,6 +24,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <limits>
 #include <numeric>
 #include <optional>
@@ -638,6 +640,18 @@ void SoupBuilder::finish() {
   }
 }
 
+// One triangle primitive's data, decoded; throws for an unknown mode.
+PrimitiveData read_primitive_data(const tinygltf::Primitive& primitive, const AccessorReader& reader,
+                                  const std::string& file, const std::string& place) {
+  if (primitive.mode < TINYGLTF_MODE_TRIANGLES || primitive.mode > TINYGLTF_MODE_TRIANGLE_FAN) {
+    throw InputError(file, place, "unknown primitive mode " + std::to_string(primitive.mode));
+  }
+  const auto draco = primitive.extensions.find("KHR_draco_mesh_compression");
+  return draco != primitive.extensions.end()
+             ? read_draco_primitive(primitive, draco->second, reader)
+             : read_plain_primitive(primitive, reader);
+}
+
 const char* mode_name(int mode) {
   switch (mode) {
     case TINYGLTF_MODE_POINTS: return "POINTS";
@@ -667,15 +681,8 @@ PolygonSoup read_gltf(std::span<const std::uint8_t> bytes, const GltfSource& sou
         skipped.push_back(place + " (" + name + ")");
         continue;
       }
-      if (primitive.mode < TINYGLTF_MODE_TRIANGLES || primitive.mode > TINYGLTF_MODE_TRIANGLE_FAN) {
-        throw InputError(file, place, "unknown primitive mode " + std::to_string(primitive.mode));
-      }
       const AccessorReader reader(model, file, place);
-      const auto draco = primitive.extensions.find("KHR_draco_mesh_compression");
-      builder.add(draco != primitive.extensions.end()
-                      ? read_draco_primitive(primitive, draco->second, reader)
-                      : read_plain_primitive(primitive, reader),
-                  place);
+      builder.add(read_primitive_data(primitive, reader, file, place), place);
     }
   }
   builder.finish();
@@ -694,7 +701,9 @@ PolygonSoup read_gltf(std::span<const std::uint8_t> bytes, const GltfSource& sou
   return soup;
 }
 
-PolygonSoup read_gltf(std::istream& in, const GltfSource& source) {
+namespace {
+
+std::vector<std::uint8_t> read_all(std::istream& in, const GltfSource& source) {
   std::vector<std::uint8_t> bytes;
   constexpr std::size_t kChunk = std::size_t{1} << 20;
   while (in) {
@@ -705,7 +714,61 @@ PolygonSoup read_gltf(std::istream& in, const GltfSource& source) {
     bytes.resize(size + static_cast<std::size_t>(in.gcount()));
   }
   if (in.bad()) throw InputError(message_name(source.name), "", "read error");
-  return read_gltf(std::span<const std::uint8_t>(bytes), source);
+  return bytes;
+}
+
+// The file at `path` ("-": standard input) and where its relative URIs are found.
+std::vector<std::uint8_t> read_source(const std::string& path, GltfSource& source) {
+  if (path == "-") return read_all(std::cin, source);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path, "", std::string("cannot open: ") + std::strerror(EISDIR));
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
+  source.base_dir = std::filesystem::path(path).parent_path().string();
+  return read_all(in, source);
+}
+
+}  // namespace
+
+PolygonSoup read_gltf(std::istream& in, const GltfSource& source) {
+  return read_gltf(std::span<const std::uint8_t>(read_all(in, source)), source);
+}
+
+GltfDocument load_gltf_document(const std::string& path, GltfContainer container,
+                                bool allow_external_paths) {
+  GltfSource source{path, "", container, allow_external_paths};
+  const std::vector<std::uint8_t> bytes = read_source(path, source);
+  GltfDocument d;
+  d.name = path;
+  d.base_dir = source.base_dir;
+  d.model = load_model(bytes, source, d.warnings);
+  check_extensions(d.model, message_name(path));
+  // load_model has checked the GLB header, so the JSON chunk's length is in range.
+  const bool binary = container == GltfContainer::kBinary ||
+                      (bytes.size() >= 4 && load<std::uint32_t>(bytes.data()) == kGlbMagic);
+  d.container = binary ? GltfContainer::kBinary : GltfContainer::kJson;
+  const char* text = reinterpret_cast<const char*>(bytes.data());
+  d.json = binary ? std::string(text + 20, load<std::uint32_t>(bytes.data() + 12))
+                  : std::string(text, bytes.size());
+  return d;
+}
+
+PolygonSoup read_gltf_primitive(const GltfDocument& document, std::size_t mesh,
+                                std::size_t primitive) {
+  const std::string file = message_name(document.name);
+  const std::string place = "mesh " + std::to_string(mesh) + " primitive " + std::to_string(primitive);
+  const tinygltf::Primitive& p = document.model.meshes.at(mesh).primitives.at(primitive);
+  if (const char* name = mode_name(p.mode)) {
+    throw InputError(file, place, std::string("a ") + name + " primitive has no faces");
+  }
+  PolygonSoup soup;
+  soup.source = document.name;
+  SoupBuilder builder(soup);
+  builder.add(read_primitive_data(p, AccessorReader(document.model, file, place), file, place), place);
+  if (soup.faces() == 0) throw InputError(file, place, "no faces");
+  return soup;
 }
 
 PolygonSoup read_gltf_file(const std::string& path, GltfContainer container,

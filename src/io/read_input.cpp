@@ -119,6 +119,13 @@ InputFormat parse_input_format(const std::string& name) {
   throw UsageError("unknown input format '" + name + "': expected obj, gltf or glb");
 }
 
+std::optional<InputFormat> input_format_of(const std::string& path, std::optional<InputFormat> forced) {
+  if (forced) return forced;
+  if (path == "-") return std::nullopt;
+  if (const auto format = format_from_extension(path)) return format;
+  return sniff_file(path);
+}
+
 PolygonSoup read_input(const std::string& path, std::optional<InputFormat> forced) {
   return read_input(path, ReadOptions{forced, false});
 }

@@ -25,6 +25,11 @@ struct ReadOptions {
   bool allow_external_paths = false;  // glTF URIs outside the input's folder (GltfSource)
 };
 
+// The format `path` would be read as: `forced`, else its extension, else sniffed from its first
+// bytes. Nothing for standard input without `forced` (sniffing would consume it). Throws
+// InputError when a file to sniff cannot be opened.
+std::optional<InputFormat> input_format_of(const std::string& path, std::optional<InputFormat> forced);
+
 // As above, with every reading option.
 PolygonSoup read_input(const std::string& path, const ReadOptions& options);
 

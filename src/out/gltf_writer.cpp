@@ -409,10 +409,6 @@ WriteResult write_glb(const Tessellator& tessellator, const WriteOptions& option
 
 namespace {
 
-// NAME.bin, NAME-1.bin, ... beside the .gltf: the path to write and the URI to name it by.
-struct BinName {
-  std::string path, uri;
-};
 
 std::string percent_encode(const std::string& name) {
   static constexpr char kHex[] = "0123456789ABCDEF";
@@ -431,7 +427,9 @@ std::string percent_encode(const std::string& name) {
   return s;
 }
 
-BinName bin_name(const std::string& gltf_path, std::size_t part) {
+}  // namespace
+
+GltfBinName gltf_bin_name(const std::string& gltf_path, std::size_t part) {
   namespace fs = std::filesystem;
   const fs::path path(gltf_path);
   std::string ext = path.extension().string();
@@ -441,6 +439,8 @@ BinName bin_name(const std::string& gltf_path, std::size_t part) {
   name += ".bin";
   return {(path.parent_path() / name).string(), percent_encode(name)};
 }
+
+namespace {
 
 std::vector<FaceRange> gltf_parts(const Tessellator& tessellator, std::uint64_t max_bytes) {
   const std::uint64_t stride = vertex_bytes(tessellator.has_uvs());
@@ -462,7 +462,7 @@ WriteResult write_gltf_external(const Tessellator& tessellator, WorkMeter& meter
   for (std::size_t p = 0; p < ranges.size(); ++p) {
     const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size(), ranges[p]);
     parts.push_back(make_part(numbering, p, tessellator.has_uvs()));
-    const BinName name = bin_name(options.path, p);
+    const GltfBinName name = gltf_bin_name(options.path, p);
     bins.push_back(std::make_unique<OutputFile>(name.path));
     FileStream stream(*bins.back());
     write_part_data(tessellator, numbering, parts.back(), stream, options.cancelled, bounds[p]);

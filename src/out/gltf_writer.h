@@ -20,7 +20,17 @@
 // as base64 data URIs, after a first pass for the bounds.
 #include "out/mesh_writer.h"
 
+#include <cstddef>
+#include <string>
+
 namespace fdtess {
+
+// NAME.bin, NAME-1.bin, ... beside a .gltf (NAME: its name without .gltf): the path to write
+// part `part` to and the URI that names it in the JSON.
+struct GltfBinName {
+  std::string path, uri;
+};
+GltfBinName gltf_bin_name(const std::string& gltf_path, std::size_t part);
 
 WriteResult write_glb(const Tessellator& tessellator, const WriteOptions& options);
 WriteResult write_gltf(const Tessellator& tessellator, const WriteOptions& options);

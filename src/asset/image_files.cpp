@@ -1,0 +1,105 @@
+#include "asset/image_files.h"
+
+#include <filesystem>
+#include <system_error>
+
+#include "util/error.h"
+
+namespace fdtess {
+namespace {
+
+namespace fs = std::filesystem;
+
+int hex_value(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+// RFC 3986 percent-decoding; nothing when an escape is malformed.
+std::optional<std::string> percent_decode(const std::string& uri) {
+  std::string s;
+  for (std::size_t k = 0; k < uri.size(); ++k) {
+    if (uri[k] != '%') {
+      s += uri[k];
+      continue;
+    }
+    if (k + 2 >= uri.size()) return std::nullopt;
+    const int hi = hex_value(uri[k + 1]), lo = hex_value(uri[k + 2]);
+    if (hi < 0 || lo < 0) return std::nullopt;
+    s += static_cast<char>(hi * 16 + lo);
+    k += 2;
+  }
+  return s;
+}
+
+// A relative path as a URI: unreserved characters and '/' as they are, the rest escaped.
+std::string percent_encode_path(const std::string& path) {
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  std::string s;
+  for (unsigned char c : path) {
+    const bool plain = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+                       c == '-' || c == '.' || c == '_' || c == '~' || c == '/';
+    if (plain) {
+      s += static_cast<char>(c);
+    } else {
+      s += '%';
+      s += kHex[c >> 4];
+      s += kHex[c & 15];
+    }
+  }
+  return s;
+}
+
+bool leaves_its_folder(const fs::path& relative) {
+  for (const fs::path& part : relative)
+    if (part == "..") return true;
+  return relative.is_absolute();
+}
+
+fs::path folder_of(const std::string& path) {
+  const fs::path dir = path == "-" ? fs::path() : fs::path(path).parent_path();
+  return fs::absolute(dir.empty() ? fs::path(".") : dir).lexically_normal();
+}
+
+}  // namespace
+
+ImagePlan plan_images(const nlohmann::ordered_json& document, const ImageOptions& options) {
+  ImagePlan plan;
+  const auto images = document.find("images");
+  if (images == document.end() || !images->is_array()) return plan;
+  const fs::path input_dir = folder_of(options.input_dir.empty() ? "x" : options.input_dir + "/x");
+  const fs::path output_dir = folder_of(options.output_path);
+  for (std::size_t i = 0; i < images->size(); ++i) {
+    const nlohmann::ordered_json& image = (*images)[i];
+    plan.uris.emplace_back();
+    if (!image.contains("uri") || !image["uri"].is_string()) continue;
+    const std::string uri = image["uri"].get<std::string>();
+    if (uri.rfind("data:", 0) == 0) continue;
+    const std::optional<std::string> decoded = percent_decode(uri);
+    if (!decoded) throw InputError(options.file, "image " + std::to_string(i), "URI '" + uri + "' is not a valid URI");
+    const fs::path named(*decoded);
+    const fs::path source = (named.is_absolute() ? named : input_dir / named).lexically_normal();
+    fs::path target = source;
+    if (options.copy) {
+      target = output_dir / (leaves_its_folder(named) ? named.filename() : named);
+      if (target.lexically_normal() != source) plan.copies.push_back({source.string(), target.string()});
+    }
+    plan.uris.back() = percent_encode_path(target.lexically_relative(output_dir).generic_string());
+  }
+  return plan;
+}
+
+void copy_images(const ImagePlan& plan, const std::string& file) {
+  for (const ImageCopy& c : plan.copies) {
+    std::error_code ec;
+    if (!fs::is_regular_file(c.from, ec))
+      throw InputError(file, "", "image file '" + c.from + "' cannot be copied: not a readable file");
+    fs::create_directories(fs::path(c.to).parent_path(), ec);
+    if (!fs::copy_file(c.from, c.to, fs::copy_options::overwrite_existing, ec) || ec)
+      throw OutputError(c.to + ": cannot copy the image: " + (ec ? ec.message() : "unknown error"));
+  }
+}
+
+}  // namespace fdtess
