@@ -1,5 +1,7 @@
 #include "asset/image_files.h"
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <system_error>
 
@@ -97,8 +99,20 @@ void copy_images(const ImagePlan& plan, const std::string& file) {
     if (!fs::is_regular_file(c.from, ec))
       throw InputError(file, "", "image file '" + c.from + "' cannot be copied: not a readable file");
     fs::create_directories(fs::path(c.to).parent_path(), ec);
-    if (!fs::copy_file(c.from, c.to, fs::copy_options::overwrite_existing, ec) || ec)
+    // Under a temporary name, then renamed: batch runs that share an image folder may copy the
+    // same file at once, and a reader must never see half of it.
+    const std::string temp = c.to + ".fdtess-" + std::to_string(::getpid());
+    if (!fs::copy_file(c.from, temp, fs::copy_options::overwrite_existing, ec) || ec) {
+      std::error_code ignored;
+      fs::remove(temp, ignored);
       throw OutputError(c.to + ": cannot copy the image: " + (ec ? ec.message() : "unknown error"));
+    }
+    fs::rename(temp, c.to, ec);
+    if (ec) {
+      std::error_code ignored;
+      fs::remove(temp, ignored);
+      throw OutputError(c.to + ": cannot copy the image: " + ec.message());
+    }
   }
 }
 
