@@ -331,6 +331,21 @@ TEST_F(AssetConversion, ExternalImagesAreFoundFromTheOutputOrCopiedBesideIt) {
   EXPECT_TRUE(validator_errors(file("out/b/scene.gltf").string()).empty());
 }
 
+TEST_F(AssetConversion, AMissingImageToCopyOrAGltfOnStandardOutputIsAnError) {
+  copy_source("tests/data/asset/scene.gltf", "in/scene.gltf");
+  copy_source("tests/data/asset/scene.bin", "in/scene.bin");
+  std::filesystem::create_directories(file("out"));
+  const CliRun missing = fdtess("tessellate in/scene.gltf -o out/scene.glb -d 1 -q --copy-images");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_EQ(lines_of(missing.err),
+            std::vector<std::string>{"fdtess: in/scene.gltf:image 0: 'textures/checker.png' cannot be copied: "
+                                     "it is not a readable file"});
+  EXPECT_EQ(files_under("out"), std::vector<std::string>{});
+  const CliRun piped = fdtess("tessellate in/scene.gltf -o - --format gltf -d 1 -q > out/x.gltf");
+  EXPECT_EQ(piped.exit_code, 2);
+  EXPECT_NE(piped.err.find("a .gltf asset needs its .bin beside it"), std::string::npos) << piped.err;
+}
+
 TEST_F(AssetConversion, DataUriImagesStayAndBufferViewImagesAreCopiedIntoTheBuffer) {
   ASSERT_EQ(convert("tests/data/io/gltf/BoxTextured_embedded.gltf", "e.gltf", "-d 1").exit_code, 0);
   const nlohmann::json e = nlohmann::json::parse(slurp(file("e.gltf")));

@@ -120,7 +120,11 @@ void for_each_kept_view_ref(Json& doc, const AssetPlan& plan, const Renumbering&
 }
 
 std::string bounds_token(std::size_t part, const char* which) {
-  return "@fdtess-bounds-" + std::to_string(part) + "-" + which + "@";
+  std::string token = "@fdtess-bounds-";
+  token += std::to_string(part);
+  token += "-";
+  token += which;
+  return token + "@";
 }
 
 // Appends the views and accessors of one tessellated part and rewrites its primitive.
@@ -245,8 +249,12 @@ AssetDocument build_asset_document(const DocumentInput& in) {
 }
 
 std::string bounds_array_text(const std::array<float, 3>& v) {
-  return "[" + float_text_fixed_width(v[0]) + "," + float_text_fixed_width(v[1]) + "," +
-         float_text_fixed_width(v[2]) + "]";
+  std::string s = "[";
+  for (int k = 0; k < 3; ++k) {
+    s += float_text_fixed_width(v[k]);
+    s += k < 2 ? "," : "]";
+  }
+  return s;
 }
 
 std::string document_text(const AssetDocument& document, const std::vector<Bounds>* bounds,
@@ -258,7 +266,9 @@ std::string document_text(const AssetDocument& document, const std::vector<Bound
   std::size_t from = 0;
   for (std::size_t k = 0; k < document.part_offsets.size(); ++k) {
     for (const char* which : {"max", "min"}) {
-      const std::string token = "\"" + bounds_token(k, which) + "\"";
+      std::string token = "\"";
+      token += bounds_token(k, which);
+      token += "\"";
       const std::size_t at = raw.find(token, from);
       if (at == raw.npos) throw std::logic_error("no bounds placeholder for part " + std::to_string(k));
       text.append(raw, from, at - from);

@@ -86,6 +86,10 @@ ImagePlan plan_images(const nlohmann::ordered_json& document, const ImageOptions
     fs::path target = source;
     if (options.copy) {
       target = output_dir / (leaves_its_folder(named) ? named.filename() : named);
+      std::error_code ec;
+      if (!fs::is_regular_file(source, ec))  // found before any work, not after it
+        throw InputError(options.file, "image " + std::to_string(i),
+                         "'" + *decoded + "' cannot be copied: it is not a readable file");
       if (target.lexically_normal() != source) plan.copies.push_back({source.string(), target.string()});
     }
     plan.uris.back() = percent_encode_path(target.lexically_relative(output_dir).generic_string());

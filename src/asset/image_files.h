@@ -29,7 +29,7 @@ struct ImageOptions {
 };
 
 // Where each image of `document` (the input JSON) goes. Throws InputError naming the image for a
-// URI that cannot be decoded.
+// URI that cannot be decoded, or, when copying, a file that is not there.
 ImagePlan plan_images(const nlohmann::ordered_json& document, const ImageOptions& options);
 
 // Copies the files, creating folders as needed. Throws InputError naming the source when it
