@@ -242,8 +242,8 @@ INSTANTIATE_TEST_SUITE_P(
                       AssetCase{"tests/data/io/gltf/primitive_modes/Mesh_PrimitiveMode_13.gltf", 1},
                       AssetCase{"tests/data/io/gltf/primitive_modes/Mesh_PrimitiveMode_14.gltf", 1},
                       AssetCase{"tests/data/io/gltf/primitive_modes/Mesh_PrimitiveMode_15.gltf", 2},
-                      AssetCase{"tests/data/asset/scene.gltf", 2}, AssetCase{"tests/data/asset/CesiumMan.glb", 1},
-                      AssetCase{"tests/data/asset/SheenCloth.glb", 1}));
+                      AssetCase{"tests/data/asset/scene.gltf", 2},
+                      AssetCase{"tests/data/asset/CesiumMan.glb", 1}));
 
 TEST_F(AssetConversion, OnlyCesiumManHasValidatorErrorsAndTheyAreTheInputsOwn) {
   // Its WEIGHTS_0 do not sum to one in the input already; the copy keeps them byte for byte.
@@ -281,6 +281,9 @@ TEST_F(AssetConversion, WarningsNameTheFileAndThePrimitive) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string scene = std::string(FDTESS_SOURCE_DIR) + "/tests/data/asset/scene.gltf";
   EXPECT_EQ(lines_of(r.err), (std::vector<std::string>{
+                                 "fdtess: warning: " + scene + ":mesh 0 primitive 1: TANGENT dropped: it does "
+                                 "not fit the subdivided surface (viewers compute tangents for a primitive "
+                                 "without them)",
                                  "fdtess: warning: " + scene + ":mesh 2 primitive 0: copied untessellated: "
                                  "JOINTS_0 (skinned), WEIGHTS_0 (skinned) cannot be subdivided",
                                  "fdtess: warning: " + scene + ":mesh 3 primitive 0: copied untessellated: "

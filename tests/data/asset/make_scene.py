@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes scene.gltf, scene.bin and textures/checker.png: a small asset with everything an asset
 conversion must keep. Mesh 0 (two triangle primitives, two materials) is instanced by two nodes,
-one placed by TRS and one by a matrix; mesh 1 is LINES; mesh 2 is skinned and animated; mesh 3
+one placed by TRS and one by a matrix, the second primitive with a TANGENT; mesh 1 is LINES; mesh 2 is skinned and animated; mesh 3
 has vertex colours; a camera; two scenes, the second the default. Run it from this folder."""
 import json, struct, zlib
 
@@ -51,7 +51,9 @@ for n, a, b in faces:
 cube = {'attributes': {'POSITION': floats(pos, 'VEC3', minmax=True), 'NORMAL': floats(nor, 'VEC3'),
                        'TEXCOORD_0': floats(uv, 'VEC2')}, 'indices': indices(idx), 'material': 0}
 plane_pos = [(-1, -0.6, -1), (1, -0.6, -1), (1, -0.6, 1), (-1, -0.6, 1)]
-plane = {'attributes': {'POSITION': floats(plane_pos, 'VEC3', minmax=True)},
+plane = {'attributes': {'POSITION': floats(plane_pos, 'VEC3', minmax=True),
+                        'NORMAL': floats([(0, 1, 0)] * 4, 'VEC3'),
+                        'TANGENT': floats([(1, 0, 0, 1)] * 4, 'VEC4')},
          'indices': indices([0, 2, 1, 0, 3, 2]), 'material': 1}
 lines = {'attributes': {'POSITION': floats([(0, 0, 0), (0, 1, 0), (1, 1, 0)], 'VEC3', minmax=True)},
          'indices': indices([0, 1, 1, 2]), 'mode': 1}
