@@ -256,20 +256,25 @@ TEST_F(AssetConversion, OnlyCesiumManHasValidatorErrorsAndTheyAreTheInputsOwn) {
   }
 }
 
-TEST_F(AssetConversion, AMeshInstancedByTwoNodesIsTessellatedOnce) {
+TEST_F(AssetConversion, AMeshInstancedByTwoNodesOrAPrimitiveOfSharedAccessorsIsTessellatedOnce) {
   ASSERT_EQ(convert("tests/data/asset/scene.gltf", "out.glb", "-d 2 -q").exit_code, 0);
   const tinygltf::Model out = parse(file("out.glb"));
   EXPECT_EQ(out.nodes[1].mesh, 0);
   EXPECT_EQ(out.nodes[2].mesh, 0);
-  // Two tessellated primitives (mesh 0), each with its one POSITION; the three copied ones keep theirs.
+  // Mesh 0's two primitives, mesh 4's (sharing the plane's) and the three copied ones.
   std::size_t positions = 0;
   for (const tinygltf::Mesh& mesh : out.meshes)
     for (const tinygltf::Primitive& p : mesh.primitives) positions += p.attributes.count("POSITION");
-  EXPECT_EQ(positions, 5u);
+  EXPECT_EQ(positions, 6u);
   const std::uint64_t a = predicted_vertices(source_path("tests/data/asset/scene.gltf"), 0, 0, 2);
   const std::uint64_t b = predicted_vertices(source_path("tests/data/asset/scene.gltf"), 0, 1, 2);
   EXPECT_EQ(out.accessors[static_cast<std::size_t>(out.meshes[0].primitives[0].attributes.at("POSITION"))].count, a);
   EXPECT_EQ(out.accessors[static_cast<std::size_t>(out.meshes[0].primitives[1].attributes.at("POSITION"))].count, b);
+  // A primitive that reads the very accessors of another shares its output, whatever its material.
+  EXPECT_EQ(out.meshes[4].primitives[0].attributes, out.meshes[0].primitives[1].attributes);
+  EXPECT_EQ(out.meshes[4].primitives[0].indices, out.meshes[0].primitives[1].indices);
+  EXPECT_EQ(out.meshes[4].primitives[0].material, 2);
+  EXPECT_EQ(out.meshes[0].primitives[1].material, 1);
   // Once per primitive, not per node: the 10 accessors the copied objects use (lines 2, skinned
   // triangle 3, coloured triangle 2, skin 1, animation 2), then POSITION, NORMAL, indices and
   // TEXCOORD_0 of the cube and POSITION, NORMAL and indices of the plane.
@@ -287,7 +292,10 @@ TEST_F(AssetConversion, WarningsNameTheFileAndThePrimitive) {
                                  "fdtess: warning: " + scene + ":mesh 2 primitive 0: copied untessellated: "
                                  "JOINTS_0 (skinned), WEIGHTS_0 (skinned) cannot be subdivided",
                                  "fdtess: warning: " + scene + ":mesh 3 primitive 0: copied untessellated: "
-                                 "COLOR_0 (vertex colours) cannot be subdivided"}));
+                                 "COLOR_0 (vertex colours) cannot be subdivided",
+                                 "fdtess: warning: " + scene + ":mesh 4 primitive 0: TANGENT dropped: it does "
+                                 "not fit the subdivided surface (viewers compute tangents for a primitive "
+                                 "without them)"}));
   const CliRun box = convert("tests/data/io/gltf/BoxTextured.glb", "box.glb", "-d 1");
   EXPECT_EQ(box.err, "");
 }

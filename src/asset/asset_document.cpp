@@ -232,9 +232,16 @@ AssetDocument build_asset_document(const DocumentInput& in) {
 
   std::size_t k = 0;
   for (const PrimitivePlan& pp : in.plan.primitives) {
-    if (pp.fate != PrimitiveFate::kTessellate) continue;
-    add_part(d, doc["meshes"][pp.mesh]["primitives"][pp.primitive], in.parts[k], k, d.part_offsets[k]);
-    ++k;
+    Json& prim = doc["meshes"][pp.mesh]["primitives"][pp.primitive];
+    if (pp.tessellated_here()) {
+      add_part(d, prim, in.parts[k], k, d.part_offsets[k]);
+      ++k;
+    } else if (pp.fate == PrimitiveFate::kTessellate) {  // the output of an earlier primitive
+      const PrimitivePlan& first = in.plan.primitives[pp.same_as];
+      const Json& shared = doc["meshes"][first.mesh]["primitives"][first.primitive];
+      for (const char* key : {"attributes", "indices", "mode"}) prim[key] = shared[key];
+      prim.erase("targets");
+    }
   }
   update_extension_lists(doc, in.plan);
   rename_images(doc, in.image_uris);

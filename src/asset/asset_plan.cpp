@@ -52,12 +52,33 @@ PrimitiveFate decide(const tinygltf::Primitive& primitive, const std::string& pl
   return PrimitiveFate::kTessellate;
 }
 
+// Two primitives read the same data: same mode, attribute accessors and indices (Draco
+// primitives, whose data is in the extension, are never taken for the same).
+bool same_data(const tinygltf::Primitive& a, const tinygltf::Primitive& b) {
+  const auto draco = [](const tinygltf::Primitive& p) { return p.extensions.count("KHR_draco_mesh_compression") != 0; };
+  return !draco(a) && !draco(b) && a.mode == b.mode && a.indices == b.indices && a.attributes == b.attributes;
+}
+
+// Points each tessellated primitive at the first earlier one with the same data.
+void find_shared(const tinygltf::Model& model, std::vector<PrimitivePlan>& plans) {
+  const auto primitive = [&model](const PrimitivePlan& p) -> const tinygltf::Primitive& {
+    return model.meshes[p.mesh].primitives[p.primitive];
+  };
+  for (std::size_t k = 0; k < plans.size(); ++k) {
+    if (plans[k].fate != PrimitiveFate::kTessellate) continue;
+    for (std::size_t e = 0; e < k; ++e)
+      if (plans[e].tessellated_here() && same_data(primitive(plans[e]), primitive(plans[k]))) {
+        plans[k].same_as = e;
+        break;
+      }
+  }
+}
+
 }  // namespace
 
 std::size_t AssetPlan::tessellated() const {
-  return static_cast<std::size_t>(std::count_if(primitives.begin(), primitives.end(), [](const PrimitivePlan& p) {
-    return p.fate == PrimitiveFate::kTessellate;
-  }));
+  return static_cast<std::size_t>(std::count_if(primitives.begin(), primitives.end(),
+                                                [](const PrimitivePlan& p) { return p.tessellated_here(); }));
 }
 
 AssetPlan plan_asset(const tinygltf::Model& model, const std::string& file) {
@@ -68,6 +89,7 @@ AssetPlan plan_asset(const tinygltf::Model& model, const std::string& file) {
       plan.primitives.push_back({m, p, fate});
     }
   }
+  find_shared(model, plan.primitives);
   return plan;
 }
 

@@ -12,7 +12,9 @@
 //   subdividing the weights as if they were positions would give weights that no longer sum to
 //   one and joints that do not exist.
 // - POINTS and LINES primitives have no surface: copied unchanged, without a warning.
-// Meshes keep their index, so a mesh that several nodes instance is tessellated once.
+// Meshes keep their index, so a mesh that several nodes instance is tessellated once; and a
+// primitive with the very accessors (attributes, indices) and mode of an earlier one, in the
+// same mesh or another, shares that one's output instead of being tessellated again.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -26,12 +28,17 @@ enum class PrimitiveFate { kTessellate, kCopy };
 struct PrimitivePlan {
   std::size_t mesh = 0, primitive = 0;
   PrimitiveFate fate = PrimitiveFate::kTessellate;
+  // For a tessellated primitive: the index in AssetPlan::primitives of the earlier primitive
+  // whose output it shares, or kNone when it is tessellated itself.
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  std::size_t same_as = kNone;
+  bool tessellated_here() const { return fate == PrimitiveFate::kTessellate && same_as == kNone; }
 };
 
 struct AssetPlan {
   std::vector<PrimitivePlan> primitives;  // every primitive of every mesh, in mesh order
   std::vector<std::string> warnings;      // one line each, naming the file and the primitive
-  std::size_t tessellated() const;
+  std::size_t tessellated() const;  // primitives tessellated themselves (tessellated_here)
 };
 
 // The plan for `model`; `file` names the input in warnings ("" for standard input).

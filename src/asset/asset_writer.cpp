@@ -45,7 +45,7 @@ std::vector<Primitive> build_primitives(const GltfDocument& doc, const AssetPlan
                                         const AssetOptions& options, AssetResult& result) {
   std::vector<Primitive> out;
   for (const PrimitivePlan& pp : plan.primitives) {
-    if (pp.fate != PrimitiveFate::kTessellate) continue;
+    if (!pp.tessellated_here()) continue;
     PolygonSoup soup = read_gltf_primitive(doc, pp.mesh, pp.primitive);
     if (options.warn)
       for (const std::string& w : soup.warnings) options.warn(w);
@@ -302,7 +302,7 @@ AssetResult convert_asset(const GltfDocument& doc, const AssetOptions& options) 
   AssetResult result;
   const std::vector<Primitive> primitives = build_primitives(doc, plan, options, result);
   result.tessellated = primitives.size();
-  result.copied = plan.primitives.size() - primitives.size();
+  for (const PrimitivePlan& pp : plan.primitives) result.copied += pp.fate == PrimitiveFate::kCopy;
 
   const Json input = Json::parse(doc.json, nullptr, false);
   if (input.is_discarded() || !input.is_object()) throw InputError(file, "", "the glTF JSON does not parse");

@@ -2,7 +2,8 @@
 """Writes scene.gltf, scene.bin and textures/checker.png: a small asset with everything an asset
 conversion must keep. Mesh 0 (two triangle primitives, two materials) is instanced by two nodes,
 one placed by TRS and one by a matrix, the second primitive with a TANGENT; mesh 1 is LINES; mesh 2 is skinned and animated; mesh 3
-has vertex colours; a camera; two scenes, the second the default. Run it from this folder."""
+has vertex colours; a camera; mesh 4 reads the very accessors of mesh 0's plane, with
+another material; two scenes, the second the default. Run it from this folder."""
 import json, struct, zlib
 
 def png(width, height, rgb_rows):
@@ -73,7 +74,7 @@ doc = {
     'scene': 1,
     'scenes': [{'name': 'Lines only', 'nodes': [3]}, {'name': 'Main', 'nodes': [0, 4]}],
     'nodes': [
-        {'name': 'Root', 'children': [1, 2, 5, 6, 7], 'rotation': [0, 0.3826834, 0, 0.9238795]},
+        {'name': 'Root', 'children': [1, 2, 5, 6, 7, 8], 'rotation': [0, 0.3826834, 0, 0.9238795]},
         {'name': 'Cube A', 'mesh': 0, 'translation': [-1.5, 0, 0], 'scale': [1, 2, 1]},
         {'name': 'Cube B', 'mesh': 0, 'matrix': [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 1.5, 0, 0, 1]},
         {'name': 'Lines', 'mesh': 1},
@@ -81,16 +82,19 @@ doc = {
         {'name': 'Joint', 'translation': [0, 2, 0]},
         {'name': 'Camera', 'camera': 0, 'translation': [0, 1, 6]},
         {'name': 'Colored', 'mesh': 3, 'translation': [0, -2, 0]},
+        {'name': 'Plane copy', 'mesh': 4, 'translation': [0, -3, 0]},
     ],
     'meshes': [{'name': 'Cube and plane', 'primitives': [cube, plane]}, {'name': 'Lines', 'primitives': [lines]},
                {'name': 'Skinned triangle', 'primitives': [skinned]},
-               {'name': 'Coloured triangle', 'primitives': [colored]}],
+               {'name': 'Coloured triangle', 'primitives': [colored]},
+               {'name': 'Plane again', 'primitives': [dict(plane, material=2)]}],
     'skins': [{'name': 'Skin', 'joints': [5], 'inverseBindMatrices': ibm}],
     'animations': [{'name': 'Turn', 'channels': [{'sampler': 0, 'target': {'node': 5, 'path': 'rotation'}}],
                     'samplers': [{'input': times, 'output': turns}]}],
     'cameras': [{'name': 'View', 'type': 'perspective', 'perspective': {'yfov': 0.8, 'znear': 0.1}}],
     'materials': [{'name': 'Checker', 'pbrMetallicRoughness': {'baseColorTexture': {'index': 0}, 'metallicFactor': 0}},
-                  {'name': 'Red', 'pbrMetallicRoughness': {'baseColorFactor': [0.8, 0.1, 0.1, 1]}, 'doubleSided': True}],
+                  {'name': 'Red', 'pbrMetallicRoughness': {'baseColorFactor': [0.8, 0.1, 0.1, 1]}, 'doubleSided': True},
+                  {'name': 'Blue', 'pbrMetallicRoughness': {'baseColorFactor': [0.1, 0.1, 0.8, 1]}}],
     'textures': [{'name': 'Checker texture', 'sampler': 0, 'source': 0}],
     'samplers': [{'magFilter': 9728, 'minFilter': 9728}],
     'images': [{'name': 'Checker image', 'uri': 'textures/checker.png'}],
