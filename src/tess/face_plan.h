@@ -14,6 +14,7 @@
 #include "subd/limit_masks.h"
 #include "subd/regular_patch.h"
 #include "subd/split.h"
+#include "subd/split_template.h"
 
 namespace fdtess {
 
@@ -76,9 +77,13 @@ class FacePlanner {
     int quad;
     Frame frame;
     int depth;
+    const SplitTemplate* parent = nullptr;  // the template that made this neighbourhood, if one did
+    int child = 0;                          // and which of its children it is
   };
 
   bool split_once(const LocalMesh& mesh, const Work& item, FacePlan& out);
+  bool split_by_template(const LocalMesh& mesh, const Work& item, FacePlan& out);
+  Frame child_frame(const Frame& parent, int k) const;
   void add_patch(const Frame& frame, const ControlGrid& grid, FacePlan& out) const;
   void add_corner_points(const LocalMesh& mesh, int quad, const Frame& frame, FacePlan& out);
   int acquire_slot();
@@ -94,6 +99,11 @@ class FacePlanner {
   std::vector<Work> stack_;
   SplitScratch scratch_;
   VertexRing ring_;
+  // Splits below the first level go through templates (split_template.h), which every
+  // planner builds alike, so a face's plan does not depend on what the planner saw before.
+  SplitTemplates templates_;
+  std::array<LocalMesh, 4> pending_;  // irregular children of a templated split, until slotted
+  std::array<Work, 4> pending_work_;
 };
 
 }  // namespace fdtess
