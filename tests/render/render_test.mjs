@@ -93,7 +93,9 @@ async function main() {
   const file = (name) => path.join(o.work, name);
   const tessellate = (out, ...extra) =>
     execFileSync(o.fdtess, ['tessellate', o.input, '-o', out, '-d', String(o.depth), '-q', ...extra], { stdio: 'inherit' });
-  tessellate(file('out.glb'));
+  // One merged mesh, as --draco writes it, so that the two compare and the control can be given
+  // the input's material and node transform (the default output of a glTF input keeps them).
+  tessellate(file('out.glb'), '--single-mesh');
   tessellate(file('out_draco.glb'), '--draco');
   execFileSync(process.execPath, [path.join(kHere, 'graft_appearance.mjs'), o.input, file('out.glb'), file('control.glb')],
                { stdio: 'inherit' });
