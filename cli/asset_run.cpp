@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "asset/asset_conversion.h"
+#include "asset/obj_asset.h"
 #include "interrupts.h"
 #include "io/read_input.h"
 #include "out/output_file.h"
@@ -70,12 +71,10 @@ bool converts_asset(const TessellateOptions& o, OutputFormat format) {
   return true;
 }
 
-int run_asset_conversion(const TessellateOptions& o, OutputFormat format) {
-  const auto start = std::chrono::steady_clock::now();
-  const InputFormat input = input_format_of(o.input, forced_format(o)).value_or(InputFormat::kGlb);
-  const GltfDocument document = load_gltf_document(
-      o.input, input == InputFormat::kGlb ? GltfContainer::kBinary : GltfContainer::kJson,
-      o.allow_external_paths);
+namespace {
+
+int convert_document(const TessellateOptions& o, OutputFormat format, const GltfDocument& document,
+                     std::chrono::steady_clock::time_point start) {
   AssetOptions options = asset_options(o, format);
   ProgressBar bar("faces", progress_enabled(o.progress));
   if (bar.enabled())
@@ -102,6 +101,26 @@ int run_asset_conversion(const TessellateOptions& o, OutputFormat format) {
               << (result.written.bounds_pass ? ", bounds found by a first pass" : "") << "\n";
   if (o.stats) print_stats(o, result, seconds);
   return static_cast<int>(ExitCode::kOk);
+}
+
+}  // namespace
+
+int run_asset_conversion(const TessellateOptions& o, OutputFormat format) {
+  const auto start = std::chrono::steady_clock::now();
+  const InputFormat input = input_format_of(o.input, forced_format(o)).value_or(InputFormat::kGlb);
+  const GltfDocument document = load_gltf_document(
+      o.input, input == InputFormat::kGlb ? GltfContainer::kBinary : GltfContainer::kJson,
+      o.allow_external_paths);
+  return convert_document(o, format, document, start);
+}
+
+bool converts_obj_asset(const TessellateOptions& o, OutputFormat format, const PolygonSoup& soup) {
+  if (o.single_mesh || o.draco.enabled || soup.face_material.empty()) return false;
+  return format == OutputFormat::kGlb || format == OutputFormat::kGltf;
+}
+
+int run_obj_asset_conversion(const TessellateOptions& o, OutputFormat format, const PolygonSoup& soup) {
+  return convert_document(o, format, obj_asset_document(soup), std::chrono::steady_clock::now());
 }
 
 }  // namespace fdtess::cli

@@ -112,6 +112,7 @@ int run_tessellate(const TessellateOptions& options) {
 
   PolygonSoup soup = read_input(options.input, read);
   if (!options.quiet) print_warnings(soup);
+  if (converts_obj_asset(options, format, soup)) return run_obj_asset_conversion(options, format, soup);
   const BoundaryMode boundary =
       options.boundary.value_or(soup.boundary_tag.value_or(BoundaryMode::kEdgeAndCorner));
   say(options, "read " + display_name(options.input) + ": " + std::to_string(soup.faces()) +

@@ -57,4 +57,10 @@ bool converts_asset(const TessellateOptions& options, OutputFormat format);
 // run_tessellate does.
 int run_asset_conversion(const TessellateOptions& options, OutputFormat format);
 
+// Whether an OBJ read as `soup` is converted as an asset (asset/obj_asset.h): it has
+// materials and goes to glb or gltf, not merged by --single-mesh or --draco.
+bool converts_obj_asset(const TessellateOptions& options, OutputFormat format, const PolygonSoup& soup);
+// Converts the OBJ soup as an asset; as run_asset_conversion.
+int run_obj_asset_conversion(const TessellateOptions& options, OutputFormat format, const PolygonSoup& soup);
+
 }  // namespace fdtess::cli

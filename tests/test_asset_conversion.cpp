@@ -153,7 +153,9 @@ void expect_copied_bytes(const tinygltf::Model& in, const tinygltf::Model& out) 
       ASSERT_EQ(b.attributes.size(), a.attributes.size());
       for (const auto& [name, accessor] : a.attributes)
         EXPECT_EQ(accessor_bytes(out, b.attributes.at(name)), accessor_bytes(in, accessor)) << name;
-      if (a.indices >= 0) EXPECT_EQ(accessor_bytes(out, b.indices), accessor_bytes(in, a.indices));
+      if (a.indices >= 0) {
+        EXPECT_EQ(accessor_bytes(out, b.indices), accessor_bytes(in, a.indices));
+      }
     }
   for (std::size_t s = 0; s < in.skins.size(); ++s)
     EXPECT_EQ(accessor_bytes(out, out.skins[s].inverseBindMatrices), accessor_bytes(in, in.skins[s].inverseBindMatrices));
@@ -163,7 +165,9 @@ void expect_copied_bytes(const tinygltf::Model& in, const tinygltf::Model& out) 
       EXPECT_EQ(accessor_bytes(out, out.animations[k].samplers[s].output), accessor_bytes(in, in.animations[k].samplers[s].output));
     }
   for (std::size_t k = 0; k < in.images.size(); ++k)
-    if (in.images[k].bufferView >= 0) EXPECT_EQ(view_bytes(out, out.images[k].bufferView), view_bytes(in, in.images[k].bufferView));
+    if (in.images[k].bufferView >= 0) {
+      EXPECT_EQ(view_bytes(out, out.images[k].bufferView), view_bytes(in, in.images[k].bufferView));
+    }
 }
 
 // The vertex count fdtess predicts for one primitive tessellated alone.

@@ -46,7 +46,8 @@ std::vector<Primitive> build_primitives(const GltfDocument& doc, const AssetPlan
   std::vector<Primitive> out;
   for (const PrimitivePlan& pp : plan.primitives) {
     if (!pp.tessellated_here()) continue;
-    PolygonSoup soup = read_gltf_primitive(doc, pp.mesh, pp.primitive);
+    PolygonSoup soup = doc.primitive_soups.empty() ? read_gltf_primitive(doc, pp.mesh, pp.primitive)
+                                                   : doc.primitive_soups.at(pp.primitive);
     if (options.warn)
       for (const std::string& w : soup.warnings) options.warn(w);
     result.input_faces += soup.faces();

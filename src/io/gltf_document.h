@@ -21,6 +21,10 @@ struct GltfDocument {
   std::string json;
   GltfContainer container = GltfContainer::kJson;
   std::vector<std::string> warnings;  // tinygltf's remarks, one line each
+  // A document made from another format (an OBJ with materials, asset/obj_asset.h) has no
+  // accessor data: mesh 0's primitive k is primitive_soups[k], used instead of
+  // read_gltf_primitive. Empty for a document read from glTF.
+  std::vector<PolygonSoup> primitive_soups;
 };
 
 // Loads `path` ("-": standard input, then relative URIs are found in the current directory).
