@@ -25,18 +25,11 @@ gtest_discover_tests(fdtess_memory_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT
 
 # The render test: the input and fdtess's output of it drawn by three.js in headless Chromium
 # (tests/render, installed by scripts/setup) and compared as a person would look at them.
-# The colour check on fdtess's own output needs the asset conversion to carry materials,
-# textures and the scene graph; until then it runs only on a control (render_test.mjs).
-option(FDTESS_RENDER_EXPECT_TEXTURE "The render test checks the output's colours too" OFF)
-set(FDTESS_RENDER_FLAGS)
-if(FDTESS_RENDER_EXPECT_TEXTURE)
-  list(APPEND FDTESS_RENDER_FLAGS --expect-texture)
-endif()
 add_test(NAME render_boxtextured
   COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/render/render_test.mjs
           --fdtess $<TARGET_FILE:fdtess>
           --input ${CMAKE_CURRENT_SOURCE_DIR}/data/io/gltf/BoxTextured.glb
-          --work ${CMAKE_CURRENT_BINARY_DIR}/render_boxtextured --depth 3 ${FDTESS_RENDER_FLAGS})
+          --work ${CMAKE_CURRENT_BINARY_DIR}/render_boxtextured --depth 3)
 set_tests_properties(render_boxtextured PROPERTIES TIMEOUT 600)
 # compare.mjs's metrics on images small enough to check by hand; no browser.
 add_test(NAME render_compare_metrics COMMAND node --test ${CMAKE_CURRENT_SOURCE_DIR}/render/compare_test.mjs)

@@ -1,8 +1,9 @@
 #!/usr/bin/env node
-// The render test: renders a textured glTF input and fdtess's tessellation of it (plain and
-// Draco) with three.js, as a viewer shows them, and checks what a person would see.
+// The render test: renders a textured glTF input and fdtess's tessellation of it (the converted
+// asset, and one merged mesh plain and Draco-compressed) with three.js, as a viewer shows them,
+// and checks what a person would see.
 //
-//   node render_test.mjs --fdtess BIN --input IN.glb --work DIR [--depth D] [--expect-texture]
+//   node render_test.mjs --fdtess BIN --input IN.glb --work DIR [--depth D]
 //
 // Checks, each with its threshold and why (measured on BoxTextured at depth 3, 512 px):
 // - neither render is blank;
@@ -10,9 +11,9 @@
 //   control mesh's hull), and they overlap by IoU > kMinIou;
 // - the Draco output looks like the plain one (quantization moves vertices by < 1e-4 of the
 //   box, well under a pixel);
-// - the colour check passes on a control: the output given the input's material and node
-//   transform by graft_appearance.mjs. With --expect-texture it must also pass on fdtess's own
-//   output, which needs fdtess to carry the input's materials, textures and scene graph.
+// - the colour check passes on the converted asset, which carries the input's materials,
+//   textures and node transforms, and on a control: the merged mesh given the input's material
+//   and node transform by graft_appearance.mjs.
 // Prints the metrics of each comparison as JSON lines; exits 1 if a check fails.
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
@@ -43,11 +44,10 @@ const kMaxColorDistance = 40;
 const kMaxOverlapAbsRgb = 45;
 
 function parseArgs(argv) {
-  const o = { depth: 3, expectTexture: false };
+  const o = { depth: 3 };
   for (let i = 0; i < argv.length; ++i) {
     const a = argv[i];
-    if (a === '--expect-texture') o.expectTexture = true;
-    else if (['--fdtess', '--input', '--work', '--depth'].includes(a) && i + 1 < argv.length) o[a.slice(2)] = argv[++i];
+    if (['--fdtess', '--input', '--work', '--depth'].includes(a) && i + 1 < argv.length) o[a.slice(2)] = argv[++i];
     else throw new Error(`unknown argument ${a}`);
   }
   for (const k of ['fdtess', 'input', 'work']) if (!o[k]) throw new Error(`--${k} is required`);
@@ -95,6 +95,7 @@ async function main() {
     execFileSync(o.fdtess, ['tessellate', o.input, '-o', out, '-d', String(o.depth), '-q', ...extra], { stdio: 'inherit' });
   // One merged mesh, as --draco writes it, so that the two compare and the control can be given
   // the input's material and node transform (the default output of a glTF input keeps them).
+  tessellate(file('asset.glb'));
   tessellate(file('out.glb'), '--single-mesh');
   tessellate(file('out_draco.glb'), '--draco');
   execFileSync(process.execPath, [path.join(kHere, 'graft_appearance.mjs'), o.input, file('out.glb'), file('control.glb')],
@@ -102,11 +103,11 @@ async function main() {
 
   checkLoadFailure(o.work);
   // Every render is framed from the input's box, so that the images line up pixel by pixel.
-  const jobs = ['input', 'out', 'out_draco', 'control'].map((name) => ({
+  const jobs = ['input', 'asset', 'out', 'out_draco', 'control'].map((name) => ({
     input: name === 'input' ? o.input : file(`${name}.glb`), output: file(`${name}.png`), frameFrom: o.input,
   }));
   await renderFiles(jobs);
-  const [input, out, draco, control] = jobs.map((j) => readPng(j.output));
+  const [input, asset, out, draco, control] = jobs.map((j) => readPng(j.output));
 
   const m = report('input/output', compare(input, out));
   check(m.object_fraction_a > kMinObjectFraction, `input render not blank: object covers ${m.object_fraction_a}`);
@@ -118,9 +119,11 @@ async function main() {
   check(d.iou > kMinDracoIou, `Draco silhouette matches: IoU ${d.iou} (> ${kMinDracoIou})`);
   check(d.mean_abs_rgb < kMaxDracoAbsRgb, `Draco colours match: mean |RGB difference| ${d.mean_abs_rgb} (< ${kMaxDracoAbsRgb})`);
 
+  const a = report('input/asset', compare(input, asset));
+  check(a.iou > kMinIou, `asset silhouettes overlap: IoU ${a.iou} (> ${kMinIou})`);
+  check(a.b_inside_a > kMinInside, `asset silhouette inside the input's: ${a.b_inside_a} (> ${kMinInside})`);
+  checkColours('asset', a);
   checkColours('control', report('input/control', compare(input, control)));
-  if (o.expectTexture) checkColours('output', m);
-  else console.log('skipped: colours of fdtess\'s own output (--expect-texture)');
 
   console.log(failures ? `${failures} check(s) failed` : 'all checks passed');
   process.exit(failures ? 1 : 0);
