@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
+#include <cstring>
 #include <map>
 
 #include "io/gltf_document.h"
@@ -144,15 +146,18 @@ void expect_same_asset(const tinygltf::Model& in, const tinygltf::Model& out) {
   }
 }
 
-// Copied primitives, skins and animations keep the bytes of every accessor they use.
+// Copied primitives, skins and animations keep the bytes of every accessor they use, but for
+// float skin weights, which are normalised (AssetConversion.SkinWeightsAreNormalisedSoTheAssetValidates).
 void expect_copied_bytes(const tinygltf::Model& in, const tinygltf::Model& out) {
   for (std::size_t m = 0; m < in.meshes.size(); ++m)
     for (std::size_t p = 0; p < in.meshes[m].primitives.size(); ++p) {
       const tinygltf::Primitive &a = in.meshes[m].primitives[p], &b = out.meshes[m].primitives[p];
       if (!copied_untessellated(a)) continue;
       ASSERT_EQ(b.attributes.size(), a.attributes.size());
-      for (const auto& [name, accessor] : a.attributes)
+      for (const auto& [name, accessor] : a.attributes) {
+        if (name.rfind("WEIGHTS_", 0) == 0) continue;
         EXPECT_EQ(accessor_bytes(out, b.attributes.at(name)), accessor_bytes(in, accessor)) << name;
+      }
       if (a.indices >= 0) {
         EXPECT_EQ(accessor_bytes(out, b.indices), accessor_bytes(in, a.indices));
       }
@@ -214,7 +219,7 @@ TEST_P(EveryAsset, KeepsItsObjectsAndTessellatesEveryTrianglePrimitive) {
   for (const char* name : {"out.glb", "out.gltf"}) {
     const CliRun r = convert(input, name, "-q -d " + std::to_string(GetParam().depth));
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_EQ(validator_errors(file(name).string()), validator_errors(source)) << name;
+    EXPECT_TRUE(validator_errors(file(name).string()).empty()) << name;
     const tinygltf::Model out = parse(file(name));
     expect_same_asset(in, out);
     expect_copied_bytes(in, out);
@@ -249,11 +254,38 @@ INSTANTIATE_TEST_SUITE_P(
                       AssetCase{"tests/data/asset/scene.gltf", 2},
                       AssetCase{"tests/data/asset/CesiumMan.glb", 1}));
 
-TEST_F(AssetConversion, OnlyCesiumManHasValidatorErrorsAndTheyAreTheInputsOwn) {
-  // Its WEIGHTS_0 do not sum to one in the input already; the copy keeps them byte for byte.
-  const std::vector<std::string> errors = validator_errors(source_path("tests/data/asset/CesiumMan.glb"));
+// The float weights of vertex k of a VEC4 accessor.
+std::array<float, 4> weights_of(const tinygltf::Model& m, int accessor, std::size_t k) {
+  const std::string bytes = accessor_bytes(m, accessor);
+  std::array<float, 4> w{};
+  std::memcpy(w.data(), bytes.data() + 16 * k, 16);
+  return w;
+}
+
+TEST_F(AssetConversion, SkinWeightsAreNormalisedSoTheAssetValidates) {
+  // CesiumMan's WEIGHTS_0 do not sum to one (the validator's ACCESSOR_WEIGHTS_NON_NORMALIZED);
+  // the copy divides each vertex's weights by their sum, as viewers do, and keeps the joints.
+  const std::string source = source_path("tests/data/asset/CesiumMan.glb");
+  const std::vector<std::string> errors = validator_errors(source);
   ASSERT_FALSE(errors.empty());
   for (const std::string& code : errors) EXPECT_EQ(code, "ACCESSOR_WEIGHTS_NON_NORMALIZED");
+  ASSERT_EQ(convert("tests/data/asset/CesiumMan.glb", "man.glb", "-d 1 -q").exit_code, 0);
+  EXPECT_TRUE(validator_errors(file("man.glb").string()).empty());
+  const tinygltf::Model in = parse_input(source), out = parse(file("man.glb"));
+  const tinygltf::Primitive &a = in.meshes[0].primitives[0], &b = out.meshes[0].primitives[0];
+  EXPECT_EQ(accessor_bytes(out, b.attributes.at("JOINTS_0")), accessor_bytes(in, a.attributes.at("JOINTS_0")));
+  const std::size_t count = in.accessors[static_cast<std::size_t>(a.attributes.at("WEIGHTS_0"))].count;
+  std::size_t changed = 0;
+  for (std::size_t k = 0; k < count; ++k) {
+    const auto w_in = weights_of(in, a.attributes.at("WEIGHTS_0"), k), w_out = weights_of(out, b.attributes.at("WEIGHTS_0"), k);
+    const double sum_in = double(w_in[0]) + w_in[1] + w_in[2] + w_in[3];
+    const double sum_out = double(w_out[0]) + w_out[1] + w_out[2] + w_out[3];
+    EXPECT_NEAR(sum_out, 1.0, 1e-6) << "vertex " << k;
+    // Sums within 1e-6 of one are kept as they are (kWeightSumTolerance), so within 1e-6 too.
+    for (int j = 0; j < 4; ++j) EXPECT_NEAR(w_out[j], w_in[j] / sum_in, 2e-6) << "vertex " << k;
+    changed += w_in != w_out;
+  }
+  EXPECT_GT(changed, 0u);
   for (const char* clean : {"tests/data/asset/scene.gltf", "tests/data/io/gltf/BoxTextured.glb"}) {
     ASSERT_EQ(convert(clean, "clean.glb", "-d 2 -q").exit_code, 0);
     EXPECT_TRUE(validator_errors(file("clean.glb").string()).empty()) << clean;

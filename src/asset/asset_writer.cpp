@@ -4,6 +4,10 @@
 // (out/vertex_stream.h).
 #include "asset/asset_conversion.h"
 
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -135,15 +139,106 @@ std::span<const std::uint8_t> view_bytes(const GltfDocument& doc, std::size_t v)
   return {data.data() + view.byteOffset, view.byteLength};
 }
 
+// Skin weights summing to within this of one are left as they are (float rounding of weights
+// that are normalised); the glTF-Validator's own tolerance is wider.
+constexpr double kWeightSumTolerance = 1e-6;
+
+// The float WEIGHTS_n accessors of each skinned primitive, grouped by primitive: the sets whose
+// sum over a vertex glTF requires to be one (3.7.3.3).
+std::vector<std::vector<int>> float_weight_sets(const tinygltf::Model& model) {
+  std::vector<std::vector<int>> sets;
+  for (const tinygltf::Mesh& mesh : model.meshes)
+    for (const tinygltf::Primitive& p : mesh.primitives) {
+      std::vector<int> set;
+      for (const auto& [name, accessor] : p.attributes) {
+        if (name.rfind("WEIGHTS_", 0) != 0 || accessor < 0 || static_cast<std::size_t>(accessor) >= model.accessors.size()) continue;
+        const tinygltf::Accessor& a = model.accessors[static_cast<std::size_t>(accessor)];
+        if (a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT && a.type == TINYGLTF_TYPE_VEC4 && a.bufferView >= 0 && !a.sparse.isSparse)
+          set.push_back(accessor);
+      }
+      if (!set.empty()) sets.push_back(set);
+    }
+  return sets;
+}
+
+// A copied view's bytes, with the float skin weights it holds normalised: a skinned primitive
+// is copied untessellated, but weights that do not sum to one (an exporter's rounding, or
+// worse) are invalid glTF, and viewers normalise them anyway. Weights summing to zero stay.
+std::vector<std::uint8_t> with_normalised_weights(const tinygltf::Model& model, std::size_t view,
+                                                  std::span<const std::uint8_t> bytes,
+                                                  const std::vector<std::vector<int>>& sets) {
+  std::vector<std::uint8_t> out(bytes.begin(), bytes.end());
+  if constexpr (std::endian::native != std::endian::little) return out;  // floats read in place
+  const std::size_t stride = model.bufferViews[view].byteStride ? model.bufferViews[view].byteStride : 16;
+  for (const std::vector<int>& set : sets) {
+    const tinygltf::Accessor& first = model.accessors[static_cast<std::size_t>(set[0])];
+    bool here = true;
+    for (int a : set) {
+      const tinygltf::Accessor& acc = model.accessors[static_cast<std::size_t>(a)];
+      here = here && static_cast<std::size_t>(acc.bufferView) == view && acc.count == first.count &&
+             acc.byteOffset + (acc.count ? (acc.count - 1) * stride + 16 : 0) <= out.size();
+    }
+    if (!here) continue;  // sets spread over several views are left as they are
+    for (std::size_t k = 0; k < first.count; ++k) {
+      double sum = 0;
+      float w[4];
+      for (int a : set) {
+        std::memcpy(w, out.data() + model.accessors[static_cast<std::size_t>(a)].byteOffset + k * stride, 16);
+        for (float x : w) sum += x;
+      }
+      // Sums within float rounding of one are left alone, so well-formed data keeps its bytes.
+      if (!(sum > 0) || std::abs(sum - 1.0) <= kWeightSumTolerance) continue;
+      for (int a : set) {
+        std::uint8_t* at = out.data() + model.accessors[static_cast<std::size_t>(a)].byteOffset + k * stride;
+        std::memcpy(w, at, 16);
+        for (float& x : w) x = static_cast<float>(x / sum);
+        std::memcpy(at, w, 16);
+      }
+    }
+  }
+  return out;
+}
+
+// The copied float skin weights are normalised as they are written (with_normalised_weights),
+// so the min and max their accessors declare (optional for them) may no longer hold: dropped.
+void drop_weight_bounds(Json& document) {
+  if (!document.contains("meshes") || !document.contains("accessors")) return;
+  Json& accessors = document["accessors"];
+  for (const Json& mesh : document["meshes"]) {
+    if (!mesh.contains("primitives")) continue;
+    for (const Json& p : mesh["primitives"]) {
+      if (!p.contains("attributes")) continue;
+      for (const auto& [name, index] : p["attributes"].items()) {
+        if (name.rfind("WEIGHTS_", 0) != 0 || !index.is_number_integer()) continue;
+        const long long i = index.get<long long>();
+        if (i < 0 || static_cast<std::size_t>(i) >= accessors.size()) continue;
+        Json& a = accessors[static_cast<std::size_t>(i)];
+        if (a.value("componentType", 0) != TINYGLTF_COMPONENT_TYPE_FLOAT) continue;
+        a.erase("min");
+        a.erase("max");
+      }
+    }
+  }
+}
+
 // The whole output buffer, starting at the current end of `out`. Returns the bounds of each part.
 std::vector<Bounds> write_buffer(OutputFile& out, const GltfDocument& doc, const AssetDocument& d,
                                  const std::vector<Primitive>& primitives,
                                  const std::function<bool()>& cancelled) {
   const std::uint64_t start = out.size();
+  const std::vector<std::vector<int>> weight_sets = float_weight_sets(doc.model);
   for (const CopiedView& c : d.copied) {
     pad_to(out, start + c.offset);
     const std::span<const std::uint8_t> bytes = view_bytes(doc, c.input_view);
-    out.write(bytes.data(), bytes.size());
+    const bool weights = std::any_of(weight_sets.begin(), weight_sets.end(), [&](const std::vector<int>& set) {
+      return static_cast<std::size_t>(doc.model.accessors[static_cast<std::size_t>(set[0])].bufferView) == c.input_view;
+    });
+    if (!weights) {
+      out.write(bytes.data(), bytes.size());
+      continue;
+    }
+    const std::vector<std::uint8_t> normalised = with_normalised_weights(doc.model, c.input_view, bytes, weight_sets);
+    out.write(normalised.data(), normalised.size());
   }
   std::vector<Bounds> bounds;
   for (std::size_t k = 0; k < primitives.size(); ++k) {
@@ -314,6 +409,7 @@ AssetResult convert_asset(const GltfDocument& doc, const AssetOptions& options) 
   AssetDocument document = build_asset_document(
       DocumentInput{input, doc.model, plan, parts, images.uris, file, std::string("fdtess ") + kVersion});
 
+  drop_weight_bounds(document.json);
   const Job job{doc, document, primitives, options, images};
   WriteResult written;
   if (options.write.format == OutputFormat::kGlb)
