@@ -22,9 +22,16 @@ FDTESS_INLINE void save(Lane4& out, const V4& v) { std::memcpy(static_cast<void*
 FDTESS_INLINE void store(Vec3r* out, const V4& v) { std::memcpy(static_cast<void*>(out), &v, sizeof v); }
 
 // normalized(cross(a, b)) of util/vec3.h, lane by lane in the same order.
+// Lanes (x, y, z, w) reordered: GCC and Clang name the same shuffle differently.
+#if defined(__clang__)
+#define FDTESS_SHUFFLE(v, a, b, c, d) __builtin_shufflevector(v, v, a, b, c, d)
+#else
+#define FDTESS_SHUFFLE(v, a, b, c, d) __builtin_shuffle(v, I4{a, b, c, d})
+#endif
+
 FDTESS_INLINE void unit_normal(V4& n, const V4& a, const V4& b) {
-  const V4 a_yzx = __builtin_shuffle(a, I4{1, 2, 0, 3}), a_zxy = __builtin_shuffle(a, I4{2, 0, 1, 3});
-  const V4 b_yzx = __builtin_shuffle(b, I4{1, 2, 0, 3}), b_zxy = __builtin_shuffle(b, I4{2, 0, 1, 3});
+  const V4 a_yzx = FDTESS_SHUFFLE(a, 1, 2, 0, 3), a_zxy = FDTESS_SHUFFLE(a, 2, 0, 1, 3);
+  const V4 b_yzx = FDTESS_SHUFFLE(b, 1, 2, 0, 3), b_zxy = FDTESS_SHUFFLE(b, 2, 0, 1, 3);
   const V4 c = a_yzx * b_zxy - a_zxy * b_yzx;
   const V4 sq = c * c;
   const double len = std::sqrt(sq[0] + sq[1] + sq[2]);
