@@ -17,6 +17,7 @@
 #include "fdtess/version.h"
 #include "mesh/control_mesh.h"
 #include "out/gltf_writer.h"
+#include "out/glb_format.h"
 #include "out/lattice_numbering.h"
 #include "out/output_file.h"
 #include "out/vertex_stream.h"
@@ -25,13 +26,11 @@
 namespace fdtess {
 namespace {
 
-constexpr std::uint32_t kGlbMagic = 0x46546C67;  // "glTF"
-constexpr std::uint32_t kGlbVersion = 2;
-constexpr std::uint32_t kChunkJson = 0x4E4F534A;  // "JSON"
-constexpr std::uint32_t kChunkBin = 0x004E4942;   // "BIN\0"
-constexpr std::uint64_t kGlbHeaderBytes = 12, kChunkHeaderBytes = 8;
-// Index values glTF reserves (primitive restart): every index must be below them.
-constexpr std::uint64_t kMaxUint16Vertices = 0xFFFF, kMaxUint32Vertices = 0xFFFFFFFFull;
+using glb::kChunkBin, glb::kChunkHeaderBytes, glb::kChunkJson, glb::kMaxUint16Vertices,
+    glb::kMaxUint32Vertices;
+constexpr std::uint32_t kGlbMagic = glb::kMagic, kGlbVersion = glb::kVersion;
+constexpr std::uint64_t kGlbHeaderBytes = glb::kHeaderBytes;
+
 
 std::uint64_t pad4(std::uint64_t n) { return (n + 3) & ~std::uint64_t{3}; }
 std::string message_name(const std::string& name) { return name == "-" ? "" : name; }

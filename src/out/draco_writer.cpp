@@ -1,5 +1,7 @@
 #include "out/draco_writer.h"
 
+#include "out/glb_format.h"
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -20,14 +22,12 @@
 namespace fdtess {
 namespace {
 
-constexpr std::uint32_t kGlbMagic = 0x46546C67;  // "glTF"
-constexpr std::uint32_t kGlbVersion = 2;
-constexpr std::uint32_t kChunkJson = 0x4E4F534A;  // "JSON"
-constexpr std::uint32_t kChunkBin = 0x004E4942;   // "BIN\0"
-constexpr std::uint64_t kGlbHeaderBytes = 12, kChunkHeaderBytes = 8;
+using glb::kChunkBin, glb::kChunkHeaderBytes, glb::kChunkJson, glb::kMaxUint16Vertices,
+    glb::kMaxUint32Vertices;
+constexpr std::uint32_t kGlbMagic = glb::kMagic, kGlbVersion = glb::kVersion;
+constexpr std::uint64_t kGlbHeaderBytes = glb::kHeaderBytes;
+
 constexpr int kFloat = 5126, kUnsignedShort = 5123, kUnsignedInt = 5125, kTriangles = 4;
-// Index values glTF reserves (primitive restart) must not be used.
-constexpr std::uint64_t kMaxUint16Vertices = 0xFFFF, kMaxUint32Vertices = 0xFFFFFFFFull;
 // Wide enough for any std::uint64_t: numbers that are rewritten later take this many
 // characters, blank-padded (JSON allows the blanks), so the JSON's length never changes.
 constexpr std::size_t kIntegerWidth = 20;

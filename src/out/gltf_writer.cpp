@@ -9,6 +9,7 @@
 
 #include "fdtess/version.h"
 #include "out/float_text.h"
+#include "out/glb_format.h"
 #include "out/lattice_numbering.h"
 #include "out/output_file.h"
 #include "out/vertex_stream.h"
@@ -18,16 +19,14 @@
 namespace fdtess {
 namespace {
 
-constexpr std::uint32_t kGlbMagic = 0x46546C67;      // "glTF"
-constexpr std::uint32_t kGlbVersion = 2;
-constexpr std::uint32_t kChunkJson = 0x4E4F534A;     // "JSON"
-constexpr std::uint32_t kChunkBin = 0x004E4942;      // "BIN\0"
-constexpr std::uint64_t kGlbHeaderBytes = 12, kChunkHeaderBytes = 8;
+using glb::kChunkBin, glb::kChunkHeaderBytes, glb::kChunkJson, glb::kMaxUint16Vertices,
+    glb::kMaxUint32Vertices;
+constexpr std::uint32_t kGlbMagic = glb::kMagic, kGlbVersion = glb::kVersion;
+constexpr std::uint64_t kGlbHeaderBytes = glb::kHeaderBytes;
+
 constexpr int kFloat = 5126, kUnsignedShort = 5123, kUnsignedInt = 5125;
 constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
 constexpr int kTriangles = 4;
-// Index values glTF reserves (primitive restart): every index must be below them.
-constexpr std::uint64_t kMaxUint16Vertices = 0xFFFF, kMaxUint32Vertices = 0xFFFFFFFFull;
 
 std::uint64_t pad4(std::uint64_t n) { return (n + 3) & ~std::uint64_t{3}; }
 
