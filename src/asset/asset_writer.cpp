@@ -16,6 +16,7 @@
 #include "asset/image_files.h"
 #include "fdtess/version.h"
 #include "mesh/control_mesh.h"
+#include "out/binary_stream.h"
 #include "out/gltf_writer.h"
 #include "out/glb_format.h"
 #include "out/lattice_numbering.h"
@@ -74,50 +75,6 @@ std::vector<Primitive> build_primitives(const GltfDocument& doc, const AssetPlan
     out.push_back(std::move(p));
   }
   return out;
-}
-
-// The vertex pass's output, little-endian, with the bounds of what was written; no output
-// for a bounds pass.
-class BufferVertexWriter : public VertexWriter {
- public:
-  BufferVertexWriter(OutputFile* out, bool uvs) : out_(out), uvs_(uvs) {}
-  void vertices(std::span<const FloatVertex> run) override {
-    bounds.add(run);
-    if (!out_) return;
-    const std::size_t stride = vertex_bytes(uvs_);
-    bytes_.resize(run.size() * stride);
-    for (std::size_t k = 0; k < run.size(); ++k) store_vertex_le(bytes_.data() + stride * k, run[k], uvs_);
-    out_->write(bytes_.data(), bytes_.size());
-  }
-  UvOrigin uv_origin() const override { return UvOrigin::kTop; }
-  Bounds bounds;
-
- private:
-  OutputFile* out_;
-  bool uvs_;
-  std::vector<unsigned char> bytes_;
-};
-
-// The two counter-clockwise triangles (a, b, c), (a, c, d) of every lattice quad, in chunks.
-void write_indices(const LatticeNumbering& numbering, int index_bytes, OutputFile& out,
-                   const std::function<bool()>& cancelled) {
-  constexpr std::size_t kChunk = 1 << 16;
-  std::vector<unsigned char> chunk(kChunk + 6 * 4);
-  std::size_t used = 0;
-  for_each_quad(numbering, cancelled, [&](std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t d) {
-    for (std::uint64_t v : {a, b, c, a, c, d}) {
-      if (index_bytes == 2)
-        store_le16(chunk.data() + used, static_cast<std::uint16_t>(v));
-      else
-        store_le32(chunk.data() + used, static_cast<std::uint32_t>(v));
-      used += static_cast<std::size_t>(index_bytes);
-    }
-    if (used >= kChunk) {
-      out.write(chunk.data(), used);
-      used = 0;
-    }
-  });
-  out.write(chunk.data(), used);
 }
 
 void pad_to(OutputFile& out, std::uint64_t at) {
@@ -243,9 +200,11 @@ std::vector<Bounds> write_buffer(OutputFile& out, const GltfDocument& doc, const
   for (std::size_t k = 0; k < primitives.size(); ++k) {
     pad_to(out, start + d.part_offsets[k]);
     const auto numbering = primitives[k].numbering();
-    BufferVertexWriter vertices(&out, primitives[k].part.uvs);
+    FileStream stream(out);
+    BinaryVertexWriter vertices(&stream, primitives[k].part.uvs);
     run_vertex_pass(*primitives[k].tessellator, *numbering, vertices, cancelled);
-    write_indices(*numbering, primitives[k].part.index_bytes, out, cancelled);
+    write_triangle_indices(*numbering, primitives[k].part.index_bytes, stream, cancelled,
+                           primitives[k].tessellator->threads());
     bounds.push_back(vertices.bounds);
   }
   pad_to(out, start + d.buffer_bytes);
@@ -256,7 +215,7 @@ std::vector<Bounds> bounds_pass(const std::vector<Primitive>& primitives,
                                 const std::function<bool()>& cancelled) {
   std::vector<Bounds> bounds;
   for (const Primitive& p : primitives) {
-    BufferVertexWriter only_bounds(nullptr, p.part.uvs);
+    BinaryVertexWriter only_bounds(nullptr, p.part.uvs);
     run_vertex_pass(*p.tessellator, *p.numbering(), only_bounds, cancelled);
     bounds.push_back(only_bounds.bounds);
   }

@@ -8,13 +8,13 @@
 #include <vector>
 
 #include "fdtess/version.h"
+#include "out/binary_stream.h"
 #include "out/float_text.h"
 #include "out/glb_format.h"
 #include "out/lattice_numbering.h"
 #include "out/output_file.h"
 #include "out/vertex_stream.h"
 #include "util/error.h"
-#include "util/ordered_pipeline.h"
 
 namespace fdtess {
 namespace {
@@ -129,177 +129,6 @@ std::string json_head(const std::vector<Part>& parts, const std::vector<Bounds>*
   return j;
 }
 
-// Where binary data goes: the file itself, or a base64 text inside it.
-class ByteStream {
- public:
-  virtual ~ByteStream() = default;
-  virtual void write(const void* data, std::size_t bytes) = 0;
-};
-
-class FileStream : public ByteStream {
- public:
-  explicit FileStream(OutputFile& out) : out_(out) {}
-  void write(const void* data, std::size_t bytes) override { out_.write(data, bytes); }
-
- private:
-  OutputFile& out_;
-};
-
-// RFC 4648 base64, streamed: 3 bytes in, 4 characters out.
-class Base64Stream : public ByteStream {
- public:
-  explicit Base64Stream(OutputFile& out) : out_(out) {}
-  void write(const void* data, std::size_t bytes) override {
-    const unsigned char* p = static_cast<const unsigned char*>(data);
-    for (std::size_t k = 0; k < bytes; ++k) {
-      carry_[held_++] = p[k];
-      if (held_ == 3) emit(3);
-    }
-  }
-  void finish() {
-    if (held_) emit(held_);
-  }
-  static std::uint64_t encoded_size(std::uint64_t bytes) { return 4 * ((bytes + 2) / 3); }
-
- private:
-  void emit(int n) {
-    static constexpr char kAlphabet[] =
-        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    for (int k = n; k < 3; ++k) carry_[k] = 0;
-    const std::uint32_t v = (std::uint32_t(carry_[0]) << 16) | (std::uint32_t(carry_[1]) << 8) | carry_[2];
-    char text[4] = {kAlphabet[(v >> 18) & 63], kAlphabet[(v >> 12) & 63],
-                    n > 1 ? kAlphabet[(v >> 6) & 63] : '=', n > 2 ? kAlphabet[v & 63] : '='};
-    out_.write(text, 4);
-    held_ = 0;
-  }
-  OutputFile& out_;
-  unsigned char carry_[3] = {};
-  int held_ = 0;
-};
-
-// The vertex pass into a stream, as 24-byte records (32 with texture coordinates); finds the
-// bounds on the way.
-class BinaryVertexWriter : public VertexWriter {
- public:
-  BinaryVertexWriter(ByteStream* out, bool uvs) : out_(out), uvs_(uvs) {}
-  void vertices(std::span<const FloatVertex> run) override {
-    bounds.add(run);
-    if (!out_) return;
-    const std::size_t stride = vertex_bytes(uvs_);
-    bytes_.resize(run.size() * stride);
-    for (std::size_t k = 0; k < run.size(); ++k) store_vertex_le(bytes_.data() + stride * k, run[k], uvs_);
-    out_->write(bytes_.data(), bytes_.size());
-  }
-  UvOrigin uv_origin() const override { return UvOrigin::kTop; }
-  Bounds bounds;
-
- private:
-  ByteStream* out_;  // null: bounds only
-  bool uvs_;
-  std::vector<unsigned char> bytes_;
-};
-
-// Stores the two counter-clockwise triangles of a lattice quad, (a, b, c) and (a, c, d), at p.
-unsigned char* put_quad(unsigned char* p, int index_bytes, std::uint64_t a, std::uint64_t b,
-                        std::uint64_t c, std::uint64_t d) {
-  for (std::uint64_t v : {a, b, c, a, c, d}) {
-    if (index_bytes == 2)
-      store_le16(p, static_cast<std::uint16_t>(v));
-    else
-      store_le32(p, static_cast<std::uint32_t>(v));
-    p += index_bytes;
-  }
-  return p;
-}
-
-// The index pass on one thread.
-void write_indices_serially(const LatticeNumbering& numbering, int index_bytes, ByteStream& out,
-                            const std::function<bool()>& cancelled) {
-  constexpr std::size_t kChunk = 1 << 16;
-  std::vector<unsigned char> chunk(kChunk + 6 * 4);
-  std::size_t used = 0;
-  for_each_quad(numbering, cancelled, [&](std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t d) {
-    used = static_cast<std::size_t>(put_quad(chunk.data() + used, index_bytes, a, b, c, d) - chunk.data());
-    if (used >= kChunk) {
-      out.write(chunk.data(), used);
-      used = 0;
-    }
-  });
-  out.write(chunk.data(), used);
-}
-
-// A block of the index pass: rows of consecutive faces, encoded on a worker thread.
-struct IndexBlock {
-  struct Rows {
-    std::uint32_t face;
-    int begin, end;
-  };
-  std::vector<Rows> rows;
-  std::vector<unsigned char> bytes;
-  std::vector<std::uint64_t> below, above;
-  int faces_begun = 0;
-};
-
-// The index pass on `threads` threads: blocks of about kBlockQuads quads are encoded in
-// parallel and written in order, so the bytes are those of the serial pass.
-void write_indices_in_parallel(const LatticeNumbering& numbering, int index_bytes, ByteStream& out,
-                               const std::function<bool()>& cancelled, int threads) {
-  constexpr std::size_t kBlockQuads = std::size_t{1} << 16;
-  const int n = numbering.size();
-  const std::size_t rows_per_block = std::max<std::size_t>(1, kBlockQuads / static_cast<std::size_t>(n));
-  std::uint32_t face = numbering.range().first;
-  int row = 0;
-  ordered_pipeline<IndexBlock>(
-      threads,
-      [&](IndexBlock& block) {
-        block.rows.clear();
-        block.faces_begun = 0;
-        std::size_t rows = 0;
-        while (face < numbering.range().last && rows < rows_per_block) {
-          if (numbering.is_hole(face)) {  // no quads, but a face of the count all the same
-            ++block.faces_begun;
-            ++face;
-            continue;
-          }
-          const int take = static_cast<int>(std::min<std::size_t>(rows_per_block - rows, static_cast<std::size_t>(n - row)));
-          block.rows.push_back({face, row, row + take});
-          if (row == 0) ++block.faces_begun;
-          rows += static_cast<std::size_t>(take);
-          row += take;
-          if (row == n) {
-            row = 0;
-            ++face;
-          }
-        }
-        return !block.rows.empty() || block.faces_begun > 0;
-      },
-      [&](IndexBlock& block) {
-        block.below.resize(static_cast<std::size_t>(n) + 1);
-        block.above.resize(static_cast<std::size_t>(n) + 1);
-        std::size_t quads = 0;
-        for (const IndexBlock::Rows& r : block.rows) quads += static_cast<std::size_t>(r.end - r.begin) * n;
-        block.bytes.resize(quads * 6 * static_cast<std::size_t>(index_bytes));
-        unsigned char* p = block.bytes.data();
-        for (const IndexBlock::Rows& r : block.rows)
-          for_each_quad_in_rows(numbering, r.face, r.begin, r.end, block.below, block.above,
-                                [&](std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t d) {
-                                  p = put_quad(p, index_bytes, a, b, c, d);
-                                });
-      },
-      [&](IndexBlock& block) {
-        for (int f = 0; f < block.faces_begun; ++f) check_cancelled(cancelled);
-        out.write(block.bytes.data(), block.bytes.size());
-      });
-}
-
-void write_indices(const LatticeNumbering& numbering, int index_bytes, ByteStream& out,
-                   const std::function<bool()>& cancelled, int threads) {
-  if (threads > 1)
-    write_indices_in_parallel(numbering, index_bytes, out, cancelled, threads);
-  else
-    write_indices_serially(numbering, index_bytes, out, cancelled);
-}
-
 Bounds bounds_pass(const Tessellator& tessellator, const LatticeNumbering& numbering,
                    const std::function<bool()>& cancelled) {
   BinaryVertexWriter bounds_only(nullptr, false);
@@ -312,7 +141,7 @@ void write_part_data(const Tessellator& tessellator, const LatticeNumbering& num
                      Bounds& bounds) {
   BinaryVertexWriter vertices(&out, part.uvs);
   run_vertex_pass(tessellator, numbering, vertices, cancelled);
-  write_indices(numbering, part.index_bytes, out, cancelled, tessellator.threads());
+  write_triangle_indices(numbering, part.index_bytes, out, cancelled, tessellator.threads());
   bounds = vertices.bounds;
 }
 

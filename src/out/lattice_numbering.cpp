@@ -146,6 +146,24 @@ bool LatticeNumbering::owns(std::uint32_t f, int i, int j) const {
   return e == 0 || (ownership(f) & e);
 }
 
+namespace {
+// Row j's three runs on the elements `bits`, with the interior's inner samples when `interior`.
+LatticeNumbering::RowShare row_share(ElementBits bits, bool interior, int n, int j) {
+  if (j == 0) return {bool(bits & corner_bit(0)), bool(bits & edge_bit(0)), bool(bits & corner_bit(1))};
+  if (j == n) return {bool(bits & corner_bit(3)), bool(bits & edge_bit(2)), bool(bits & corner_bit(2))};
+  return {bool(bits & edge_bit(3)), interior, bool(bits & edge_bit(1))};
+}
+}  // namespace
+
+LatticeNumbering::RowShare LatticeNumbering::owned_in_row(std::uint32_t f, int j) const {
+  if (quads_.is_hole(f)) return {};
+  return row_share(ownership(f), true, n_, j);
+}
+
+LatticeNumbering::RowShare LatticeNumbering::elements_in_row(ElementBits elements, int n, int j) {
+  return row_share(elements, false, n, j);
+}
+
 bool LatticeNumbering::on_elements(ElementBits elements, int n, int i, int j) {
   return elements & element_of(n, i, j);
 }
@@ -200,15 +218,16 @@ std::uint64_t LatticeNumbering::FaceIndices::index(int i, int j) const {
 
 void LatticeNumbering::FaceIndices::row(int j, std::uint64_t* out) const {
   const int n = numbering_.n_;
-  if (j == 0 || j == n) {
-    for (int i = 0; i <= n; ++i) out[i] = index(i, j);
-    return;
-  }
   out[0] = index(0, j);
   out[n] = index(n, j);
   if (n < 2) return;
-  const std::uint64_t first = numbering_.index_of_owned(face_, 1, j);
-  for (int i = 1; i < n; ++i) out[i] = first + static_cast<std::uint64_t>(i - 1);
+  // The inner samples of a row are an arithmetic sequence: inside the face one after the
+  // other; on the face's first or last row they lie on an edge, which runs along a row of its
+  // owner (step +1 or -1) or along a column (step: the owner's samples per inner row, either
+  // way). Two are looked up; unsigned arithmetic wraps correctly for a falling sequence.
+  const std::uint64_t first = index(1, j);
+  const std::uint64_t step = n > 2 ? index(2, j) - first : 0;
+  for (int i = 1; i < n; ++i) out[i] = first + static_cast<std::uint64_t>(i - 1) * step;
 }
 
 std::vector<FaceRange> split_faces(

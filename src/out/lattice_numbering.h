@@ -63,6 +63,20 @@ class LatticeNumbering {
   // Whether face f (any face of the mesh) owns its sample (i, j).
   bool owns(std::uint32_t f, int i, int j) const;
 
+  // Which samples of one lattice row a face keeps, in three runs: i = 0, the inner samples
+  // 0 < i < N, and i = N. Every row has this shape, so a writer copies whole runs instead of
+  // asking about each sample.
+  struct RowShare {
+    bool first = false, inner = false, last = false;
+    // Calls run(begin, end) for the kept samples of [begin, end) (i values), run by run.
+    template <class Run>
+    void for_each_run(int n, int begin, int end, Run&& run) const;
+  };
+  // The samples of row j that face f owns (none for a hole).
+  RowShare owned_in_row(std::uint32_t f, int j) const;
+  // The samples of row j on the border elements named (never the interior).
+  static RowShare elements_in_row(ElementBits elements, int n, int j);
+
   // Samples owned by an earlier face that the part touches: they are indices
   // [first, first + count) of the part, in the owner's row-major order.
   struct Import {
@@ -119,6 +133,16 @@ class LatticeNumbering {
   std::uint64_t prefix_ = 0;                 // samples imported
   std::uint64_t emitted_faces_ = 0;          // faces of the range that are not holes
 };
+
+template <class Run>
+void LatticeNumbering::RowShare::for_each_run(int n, int begin, int end, Run&& run) const {
+  if (first && begin == 0) run(0, 1);
+  if (inner) {
+    const int a = begin > 1 ? begin : 1, b = end < n ? end : n;
+    if (a < b) run(a, b);
+  }
+  if (last && end == n + 1 && begin <= n) run(n, n + 1);
+}
 
 // Cuts the faces [0, F) into consecutive ranges, each as long as `fits(vertices, triangles)`
 // holds for the counts of that range alone (a range of one face is kept even when it does not

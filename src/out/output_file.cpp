@@ -34,7 +34,7 @@ mode_t new_file_mode() {
 void ignore_sigpipe() { ::signal(SIGPIPE, SIG_IGN); }
 
 OutputFile::OutputFile(const std::string& path) : path_(path) {
-  buffer_.reserve(kBufferBytes);
+  buffer_ = std::make_unique_for_overwrite<unsigned char[]>(kBufferBytes);
   if (path == "-") {
     name_ = "<stdout>";
     fd_ = STDOUT_FILENO;
@@ -90,20 +90,29 @@ void OutputFile::fail(const char* what, int error) const {
 
 void OutputFile::write(const void* data, std::size_t bytes) {
   const char* p = static_cast<const char*>(data);
-  if (buffer_.size() + bytes > kBufferBytes) {
+  if (used_ + bytes > kBufferBytes) {
     flush();
     if (bytes >= kBufferBytes) {
       write_all(p, bytes);
       return;
     }
   }
-  buffer_.insert(buffer_.end(), p, p + bytes);
+  std::memcpy(buffer_.get() + used_, p, bytes);
+  used_ += bytes;
+}
+
+unsigned char* OutputFile::extend(std::size_t bytes) {
+  if (bytes > kBufferBytes) throw std::logic_error("OutputFile::extend past the buffer");
+  if (used_ + bytes > kBufferBytes) flush();
+  unsigned char* p = buffer_.get() + used_;
+  used_ += bytes;
+  return p;
 }
 
 void OutputFile::flush() {
-  if (buffer_.empty()) return;
-  write_all(buffer_.data(), buffer_.size());
-  buffer_.clear();
+  if (used_ == 0) return;
+  write_all(reinterpret_cast<const char*>(buffer_.get()), used_);
+  used_ = 0;
 }
 
 void OutputFile::write_all(const char* data, std::size_t bytes) {

@@ -12,6 +12,7 @@
 // that to be seen (see ignore_sigpipe()).
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -49,11 +50,14 @@ class OutputFile {
   // True when the output is a temporary regular file, where patch() works.
   bool seekable() const { return !temp_path_.empty(); }
   // Bytes written so far, buffered or not.
-  std::uint64_t size() const { return written_ + buffer_.size(); }
+  std::uint64_t size() const { return written_ + used_; }
 
   void write(const void* data, std::size_t bytes);
   void write(std::span<const std::byte> bytes) { write(bytes.data(), bytes.size()); }
   void write(std::string_view text) { write(text.data(), text.size()); }
+  // Appends `bytes` (at most kBufferBytes) that the caller writes in place, at the pointer
+  // returned, before the next call: data encoded straight into the buffer, without a copy.
+  unsigned char* extend(std::size_t bytes);
   // Overwrites bytes at `offset` < size(), which were written before. Seekable outputs only.
   void patch(std::uint64_t offset, const void* data, std::size_t bytes);
 
@@ -73,7 +77,8 @@ class OutputFile {
   bool owns_fd_ = false;
   bool committed_ = false;
   std::uint64_t written_ = 0;
-  std::vector<char> buffer_;
+  std::unique_ptr<unsigned char[]> buffer_;  // kBufferBytes, of which used_ hold data
+  std::size_t used_ = 0;
 };
 
 }  // namespace fdtess

@@ -1,9 +1,11 @@
 #include "out/ply_writer.h"
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
 #include "fdtess/version.h"
+#include "out/binary_stream.h"
 #include "out/lattice_numbering.h"
 #include "out/output_file.h"
 #include "out/vertex_stream.h"
@@ -17,19 +19,53 @@ constexpr std::uint64_t kMaxPlyVertices = std::uint64_t{1} << 32;
 
 class PlyVertexWriter : public VertexWriter {
  public:
-  PlyVertexWriter(OutputFile& out, bool uvs) : out_(out), uvs_(uvs) {}
-  void vertices(std::span<const FloatVertex> run) override {
-    const std::size_t stride = vertex_bytes(uvs_);
-    bytes_.resize(run.size() * stride);
-    for (std::size_t k = 0; k < run.size(); ++k) store_vertex_le(bytes_.data() + stride * k, run[k], uvs_);
-    out_.write(bytes_.data(), bytes_.size());
-  }
+  PlyVertexWriter(ByteStream& out, bool uvs) : out_(out), uvs_(uvs) {}
+  void vertices(std::span<const FloatVertex> run) override { write_vertex_records(out_, run, uvs_); }
 
  private:
-  OutputFile& out_;
+  ByteStream& out_;
   bool uvs_;
-  std::vector<unsigned char> bytes_;
 };
+
+// One face of the face list: the corner count, then the corners as little-endian uints.
+unsigned char* put_face(unsigned char* p, std::initializer_list<std::uint64_t> corners) {
+  *p++ = static_cast<unsigned char>(corners.size());
+  for (const std::uint64_t c : corners) {
+    store_le32(p, static_cast<std::uint32_t>(c));
+    p += 4;
+  }
+  return p;
+}
+
+// The face list, a row of lattice quads at a time, encoded in place: quads, or each quad's two
+// triangles (a, b, c), (a, c, d).
+void write_faces(const LatticeNumbering& numbering, bool triangles, ByteStream& out,
+                 const std::function<bool()>& cancelled) {
+  const int n = numbering.size();
+  const std::size_t quad_bytes = triangles ? 2 * (1 + 3 * 4) : 1 + 4 * 4;
+  // Rows in pieces that fit the output's buffer.
+  const int piece = static_cast<int>(std::min<std::size_t>(n, OutputFile::kBufferBytes / quad_bytes));
+  std::vector<std::uint64_t> below(n + 1), above(n + 1);
+  const FaceRange range = numbering.range();
+  for (std::uint32_t f = range.first; f < range.last; ++f) {
+    check_cancelled(cancelled);
+    for_each_index_row(numbering, f, 0, n, below, above, [&](const std::uint64_t* lo, const std::uint64_t* hi) {
+      for (int at = 0; at < n; at += piece) {
+        const int end = std::min(n, at + piece);
+        unsigned char* p = out.extend(static_cast<std::size_t>(end - at) * quad_bytes);
+        for (int i = at; i < end; ++i) {
+          const std::uint64_t a = lo[i], b = lo[i + 1], c = hi[i + 1], d = hi[i];
+          if (triangles) {
+            p = put_face(p, {a, b, c});
+            p = put_face(p, {a, c, d});
+          } else {
+            p = put_face(p, {a, b, c, d});
+          }
+        }
+      }
+    });
+  }
+}
 
 std::string ply_header(std::uint64_t vertices, std::uint64_t faces, bool uvs) {
   return std::string("ply\nformat binary_little_endian 1.0\ncomment fdtess ") + kVersion +
@@ -52,34 +88,11 @@ WriteResult write_ply(const Tessellator& tessellator, const WriteOptions& option
   const std::uint64_t quads = numbering.triangle_count() / 2;
   OutputFile out(options.path);
   out.write(ply_header(numbering.vertex_count(), options.triangles ? 2 * quads : quads, uvs));
-  PlyVertexWriter vertices(out, uvs);
+  FileStream stream(out);
+  PlyVertexWriter vertices(stream, uvs);
   WorkMeter meter(options, vertex_pass_faces(numbering) + numbering.range().size());
   run_vertex_pass(tessellator, numbering, vertices, meter.options().cancelled);
-
-  constexpr std::size_t kChunk = 1 << 16;
-  std::vector<unsigned char> chunk(kChunk + 2 * 13);
-  std::size_t used = 0;
-  auto face = [&](std::initializer_list<std::uint64_t> corners) {
-    chunk[used++] = static_cast<unsigned char>(corners.size());
-    for (std::uint64_t c : corners) {
-      store_le32(chunk.data() + used, static_cast<std::uint32_t>(c));
-      used += 4;
-    }
-  };
-  for_each_quad(numbering, meter.options().cancelled,
-                [&](std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t d) {
-                  if (options.triangles) {
-                    face({a, b, c});
-                    face({a, c, d});
-                  } else {
-                    face({a, b, c, d});
-                  }
-                  if (used >= kChunk) {
-                    out.write(chunk.data(), used);
-                    used = 0;
-                  }
-                });
-  out.write(chunk.data(), used);
+  write_faces(numbering, options.triangles, stream, meter.options().cancelled);
   meter.finish();
   out.commit();
   WriteResult result;

@@ -1,6 +1,8 @@
 #include "out/vertex_stream.h"
 
 #include <algorithm>
+#include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -10,8 +12,29 @@
 namespace fdtess {
 namespace {
 
-// Vertices are handed on in runs of this many: a fixed buffer, whatever the depth.
+// Vertices are handed on in runs of this many (or of a lattice row, if longer): a fixed buffer,
+// whatever the depth.
 constexpr std::size_t kRunCapacity = 4096;
+
+// A fixed buffer of vertices, filled from the front, never reallocated.
+class VertexRun {
+ public:
+  explicit VertexRun(std::size_t capacity) : storage_(capacity) {}
+  std::size_t room() const { return storage_.size() - size_; }
+  std::span<const FloatVertex> vertices() const { return {storage_.data(), size_}; }
+  void clear() { size_ = 0; }
+  // Appends the samples of `s` that `share` keeps (lattice row of size n); needs s.count of room.
+  void append(const SampleSpan& s, const LatticeNumbering::RowShare& share, int n, UvOrigin origin) {
+    share.for_each_run(n, s.first, s.first + s.count, [&](int begin, int end) {
+      float_vertices(s, begin - s.first, end - s.first, origin, storage_.data() + size_);
+      size_ += static_cast<std::size_t>(end - begin);
+    });
+  }
+
+ private:
+  std::vector<FloatVertex> storage_;
+  std::size_t size_ = 0;
+};
 
 // Keeps the samples that belong in the numbering's vertex buffer, in the order they come,
 // which is the index order: of an imported face the border samples it lends the part, of a face
@@ -20,9 +43,8 @@ class SelectingSink : public SampleSink {
  public:
   SelectingSink(const LatticeNumbering& numbering, VertexWriter& out,
                 const std::function<bool()>& cancelled)
-      : numbering_(numbering), out_(out), cancelled_(cancelled) {
-    run_.reserve(kRunCapacity);
-  }
+      : numbering_(numbering), out_(out), cancelled_(cancelled),
+        run_(std::max<std::size_t>(kRunCapacity, static_cast<std::size_t>(numbering.size()) + 1)) {}
   // The faces to come are imported ones, each lending `elements` (0: faces of the range).
   void select(ElementBits elements) { import_ = elements; }
 
@@ -33,31 +55,9 @@ class SelectingSink : public SampleSink {
   }
   void samples(const SampleSpan& s) override {
     const int n = numbering_.size();
-    const UvOrigin origin = out_.uv_origin();
-    auto keep = [&](int k) {
-      const int i = s.first + k;
-      return import_ ? LatticeNumbering::on_elements(import_, n, i, s.row) : numbering_.owns(s.face, i, s.row);
-    };
-    auto push = [&](int k) {
-      run_.push_back(float_vertex(s, k, origin));
-      if (run_.size() == kRunCapacity) flush();
-    };
-    // Inside a face's own range every inner sample of an inner row is its own: only the row's
-    // two ends need the ownership test.
-    const bool own_inner = import_ == 0 && s.row > 0 && s.row < n && !numbering_.is_hole(s.face);
-    if (!own_inner) {
-      for (int k = 0; k < s.count; ++k)
-        if (keep(k)) push(k);
-      return;
-    }
-    int k = 0, last = s.count;
-    if (s.first == 0) {
-      if (keep(0)) push(0);
-      k = 1;
-    }
-    if (s.first + s.count - 1 == n) --last;
-    for (; k < last; ++k) push(k);
-    if (last < s.count && keep(last)) push(last);
+    if (run_.room() < static_cast<std::size_t>(s.count)) flush();
+    run_.append(s, import_ ? LatticeNumbering::elements_in_row(import_, n, s.row) : numbering_.owned_in_row(s.face, s.row),
+                n, out_.uv_origin());
   }
   // Vertices selected elsewhere (OwnedSamples), after those held.
   void pass_on(std::span<const FloatVertex> run) {
@@ -67,9 +67,10 @@ class SelectingSink : public SampleSink {
     written_ += run.size();
   }
   void flush() {
-    if (run_.empty()) return;
-    out_.vertices(run_);
-    written_ += run_.size();
+    const std::span<const FloatVertex> held = run_.vertices();
+    if (held.empty()) return;
+    out_.vertices(held);
+    written_ += held.size();
     run_.clear();
   }
   std::uint64_t written() const { return written_; }
@@ -79,7 +80,7 @@ class SelectingSink : public SampleSink {
   VertexWriter& out_;
   const std::function<bool()>& cancelled_;
   ElementBits import_ = 0;
-  std::vector<FloatVertex> run_;
+  VertexRun run_;
   std::uint64_t written_ = 0;
 };
 
@@ -88,12 +89,11 @@ class SelectingSink : public SampleSink {
 // chunk order (faces_begun).
 class OwnedSamples : public ChunkSink {
  public:
+  // `capacity`: at least the samples of a chunk.
   OwnedSamples(const LatticeNumbering& numbering, std::size_t capacity, UvOrigin origin)
-      : numbering_(numbering), origin_(origin) {
-    run.reserve(capacity);
-  }
+      : numbering_(numbering), origin_(origin), run_(capacity) {}
   void clear() override {
-    run.clear();
+    run_.clear();
     faces_begun = 0;
   }
   void begin_face(std::uint32_t face, int size) override {
@@ -102,26 +102,17 @@ class OwnedSamples : public ChunkSink {
     ++faces_begun;
   }
   void samples(const SampleSpan& s) override {
-    const int n = numbering_.size();
-    // As SelectingSink: inner samples of an inner row are the face's own.
-    if (s.row > 0 && s.row < n && !numbering_.is_hole(s.face)) {
-      for (int k = 0; k < s.count; ++k) {
-        const int i = s.first + k;
-        if ((i > 0 && i < n) || numbering_.owns(s.face, i, s.row)) run.push_back(float_vertex(s, k, origin_));
-      }
-      return;
-    }
-    for (int k = 0; k < s.count; ++k)
-      if (numbering_.owns(s.face, s.first + k, s.row))
-        run.push_back(float_vertex(s, k, origin_));
+    if (run_.room() < static_cast<std::size_t>(s.count)) throw std::logic_error("chunk past its sample budget");
+    run_.append(s, numbering_.owned_in_row(s.face, s.row), numbering_.size(), origin_);
   }
+  std::span<const FloatVertex> vertices() const { return run_.vertices(); }
 
-  std::vector<FloatVertex> run;
   int faces_begun = 0;
 
  private:
   const LatticeNumbering& numbering_;
   UvOrigin origin_;
+  VertexRun run_;
 };
 
 void run_range_in_parallel(const Tessellator& tessellator, const LatticeNumbering& numbering,
@@ -136,22 +127,103 @@ void run_range_in_parallel(const Tessellator& tessellator, const LatticeNumberin
       [&](ChunkSink& chunk) {
         const auto& owned = static_cast<const OwnedSamples&>(chunk);
         for (int f = 0; f < owned.faces_begun; ++f) check_cancelled(cancelled);
-        sink.pass_on(owned.run);
+        sink.pass_on(owned.vertices());
       });
 }
 
 }  // namespace
 
+namespace {
+
+// GCC and Clang generic vectors: four doubles in, four floats out, one conversion instruction
+// with AVX.
+typedef double Doubles4 __attribute__((vector_size(32)));
+typedef float Floats4 __attribute__((vector_size(16)));
+
+inline __attribute__((always_inline)) Floats4 to_floats(const Vec3r& v) {
+  const Doubles4 d = {v.x, v.y, v.z, 0};
+  return __builtin_convertvector(d, Floats4);
+}
+
+// float_vertex's loop for one combination of what the span carries. The 16-byte stores of
+// position and normal each spill one float into the next member, which the next store
+// overwrites: the record is written front to back.
+// Whether the three floats of a converted 3-vector (its fourth lane is zero) are all zero,
+// either sign, by their bits.
+inline __attribute__((always_inline)) bool is_zero(const Floats4& v) {
+  std::uint64_t lanes[2];
+  std::memcpy(lanes, &v, sizeof lanes);
+  return ((lanes[0] | lanes[1]) & 0x7fffffff7fffffffull) == 0;
+}
+
+template <bool kNormals, bool kUvs>
+inline __attribute__((always_inline)) void convert_run(const SampleSpan& s, int k0, int k1,
+                                                       UvOrigin origin, FloatVertex* out) {
+  static_assert(offsetof(FloatVertex, normal) == 12 && offsetof(FloatVertex, uv) == 24);
+  // Locals, so that the stores through `out` do not make the compiler reload them.
+  const Vec3r* positions = s.positions;
+  const Vec3r* normals = s.normals;
+  const Vec2r* uvs = s.uvs;
+  const bool flip = origin == UvOrigin::kTop;
+  const Floats4 up = {0, 0, 1, 0};
+  for (int k = k0; k < k1; ++k, ++out) {
+    auto* bytes = reinterpret_cast<unsigned char*>(out);
+    const Floats4 p = to_floats(positions[k]);
+    std::memcpy(bytes, &p, sizeof p);
+    Floats4 n = up;
+    if constexpr (kNormals) {
+      const Floats4 rounded = to_floats(normals[k]);
+      if (!is_zero(rounded)) n = rounded;
+    }
+    std::memcpy(bytes + 12, &n, sizeof n);
+    float uv[2] = {0, 0};
+    if constexpr (kUvs) {
+      uv[0] = float(uvs[k].x);
+      uv[1] = float(flip ? 1 - uvs[k].y : uvs[k].y);
+    }
+    std::memcpy(bytes + 24, uv, sizeof uv);
+  }
+}
+
+}  // namespace
+
+__attribute__((target_clones("avx2", "default")))
+void float_vertices(const SampleSpan& s, int k0, int k1, UvOrigin origin, FloatVertex* out) {
+  if (s.normals && s.uvs)
+    convert_run<true, true>(s, k0, k1, origin, out);
+  else if (s.normals)
+    convert_run<true, false>(s, k0, k1, origin, out);
+  else if (s.uvs)
+    convert_run<false, true>(s, k0, k1, origin, out);
+  else
+    convert_run<false, false>(s, k0, k1, origin, out);
+}
+
+namespace {
+// A whole FloatVertex as one vector: position, normal, texture coordinate.
+typedef float Floats8 __attribute__((vector_size(32)));
+static_assert(sizeof(Floats8) == sizeof(FloatVertex));
+}  // namespace
+
+// std::min and std::max of each coordinate (v < min ? v : min, min < v ? v : min), for all
+// eight floats of each vertex at once; the normal's lanes are computed and dropped.
+__attribute__((target_clones("avx2", "default")))
 void Bounds::add(std::span<const FloatVertex> run) {
-  for (const FloatVertex& v : run) {
-    for (int a = 0; a < 3; ++a) {
-      min[a] = std::min(min[a], v.position[a]);
-      max[a] = std::max(max[a], v.position[a]);
-    }
-    for (int a = 0; a < 2; ++a) {
-      uv_min[a] = std::min(uv_min[a], v.uv[a]);
-      uv_max[a] = std::max(uv_max[a], v.uv[a]);
-    }
+  Floats8 lo = {min[0], min[1], min[2], 0, 0, 0, uv_min[0], uv_min[1]};
+  Floats8 hi = {max[0], max[1], max[2], 0, 0, 0, uv_max[0], uv_max[1]};
+  for (const FloatVertex& vertex : run) {
+    Floats8 v;
+    std::memcpy(&v, &vertex, sizeof v);
+    lo = v < lo ? v : lo;
+    hi = hi < v ? v : hi;
+  }
+  for (int a = 0; a < 3; ++a) {
+    min[a] = lo[a];
+    max[a] = hi[a];
+  }
+  for (int a = 0; a < 2; ++a) {
+    uv_min[a] = lo[6 + a];
+    uv_max[a] = hi[6 + a];
   }
 }
 

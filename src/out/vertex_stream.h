@@ -35,19 +35,17 @@ inline constexpr std::uint64_t kVertexBytes = 24, kVertexUvBytes = 32;
 inline std::uint64_t vertex_bytes(bool uvs) { return uvs ? kVertexUvBytes : kVertexBytes; }
 
 // Sample k of a span as a vertex: rounded to float; +Z where the normal is missing or zero (a
-// degenerate point), since glTF requires unit normals; v flipped for a kTop format, in double,
-// so that 1 - v of a v read from glTF gives back its float exactly.
-// Inline: it runs once per written vertex.
+// degenerate point: the tessellator's normals are unit or zero, so this is where the rounded
+// normal is zero), since glTF requires unit normals; v flipped for a kTop format, in double,
+// so that 1 - v of a v read from glTF gives back its float exactly. The specification of
+// float_vertices, which the writers use.
 inline FloatVertex float_vertex(const SampleSpan& s, int k, UvOrigin origin) {
   const Vec3r& p = s.positions[k];
   FloatVertex v{{float(p.x), float(p.y), float(p.z)}, {0, 0, 1}, {0, 0}};
   if (s.normals) {
     const Vec3r& n = s.normals[k];
-    if (n.x != 0 || n.y != 0 || n.z != 0) {
-      v.normal[0] = float(n.x);
-      v.normal[1] = float(n.y);
-      v.normal[2] = float(n.z);
-    }
+    const float rounded[3] = {float(n.x), float(n.y), float(n.z)};
+    if (rounded[0] != 0 || rounded[1] != 0 || rounded[2] != 0) std::memcpy(v.normal, rounded, sizeof rounded);
   }
   if (s.uvs) {
     const Vec2r& uv = s.uvs[k];
@@ -56,6 +54,10 @@ inline FloatVertex float_vertex(const SampleSpan& s, int k, UvOrigin origin) {
   }
   return v;
 }
+
+// float_vertex of samples [k0, k1) of a span, into out[0, k1 - k0): the same values, converted
+// a vector at a time (it runs for every written vertex).
+void float_vertices(const SampleSpan& s, int k0, int k1, UvOrigin origin, FloatVertex* out);
 
 // Receives the vertices of the vertex pass, in index order, in runs.
 class VertexWriter {
@@ -115,23 +117,36 @@ inline std::uint64_t vertex_pass_faces(const LatticeNumbering& numbering) {
 std::uint64_t run_vertex_pass(const Tessellator& tessellator, const LatticeNumbering& numbering,
                               VertexWriter& out, const std::function<bool()>& cancelled);
 
-// Calls quad(a, b, c, d) for the lattice quads of rows [row_begin, row_end) of `face`,
-// row-major: the corners (i, j), (i+1, j), (i+1, j+1), (i, j+1), counter-clockwise like the
-// face (none for a hole). Indices are relative to the numbering. `below` and `above` are scratch rows of
-// numbering.size() + 1 entries.
-template <class Quad>
-void for_each_quad_in_rows(const LatticeNumbering& numbering, std::uint32_t face, int row_begin,
-                           int row_end, std::vector<std::uint64_t>& below,
-                           std::vector<std::uint64_t>& above, Quad&& quad) {
+// Calls row(below, above) for each row j in [row_begin, row_end) of `face` (none for a hole):
+// below[0..N] and above[0..N] are the indices of lattice rows j and j + 1, relative to the
+// numbering. `below` and `above` are scratch rows of numbering.size() + 1 entries. The unit the
+// index writers encode: a row of quads at a time, without a call per quad.
+template <class Row>
+void for_each_index_row(const LatticeNumbering& numbering, std::uint32_t face, int row_begin,
+                        int row_end, std::vector<std::uint64_t>& below,
+                        std::vector<std::uint64_t>& above, Row&& row) {
   if (numbering.is_hole(face)) return;  // a hole has no quads
-  const int n = numbering.size();
   const LatticeNumbering::FaceIndices indices(numbering, face);
   indices.row(row_begin, below.data());
   for (int j = row_begin; j < row_end; ++j) {
     indices.row(j + 1, above.data());
-    for (int i = 0; i < n; ++i) quad(below[i], below[i + 1], above[i + 1], above[i]);
+    row(static_cast<const std::uint64_t*>(below.data()), static_cast<const std::uint64_t*>(above.data()));
     below.swap(above);
   }
+}
+
+// Calls quad(a, b, c, d) for the lattice quads of rows [row_begin, row_end) of `face`,
+// row-major: the corners (i, j), (i+1, j), (i+1, j+1), (i, j+1), counter-clockwise like the
+// face (none for a hole), as for_each_index_row gives them.
+template <class Quad>
+void for_each_quad_in_rows(const LatticeNumbering& numbering, std::uint32_t face, int row_begin,
+                           int row_end, std::vector<std::uint64_t>& below,
+                           std::vector<std::uint64_t>& above, Quad&& quad) {
+  const int n = numbering.size();
+  for_each_index_row(numbering, face, row_begin, row_end, below, above,
+                     [&](const std::uint64_t* lo, const std::uint64_t* hi) {
+                       for (int i = 0; i < n; ++i) quad(lo[i], lo[i + 1], hi[i + 1], hi[i]);
+                     });
 }
 
 // Calls quad(a, b, c, d) for every lattice quad of the numbering's faces, in face order, then
@@ -168,7 +183,11 @@ inline void store_le16(unsigned char* p, std::uint16_t v) {
 // FloatVertex's own layout, so a little-endian host copies it.
 inline void store_vertex_le(unsigned char* p, const FloatVertex& v, bool uvs) {
   if constexpr (std::endian::native == std::endian::little) {
-    std::memcpy(p, &v, uvs ? kVertexUvBytes : kVertexBytes);
+    // Two fixed sizes, so that each is an inlined copy rather than a call to memcpy.
+    if (uvs)
+      std::memcpy(p, &v, kVertexUvBytes);
+    else
+      std::memcpy(p, &v, kVertexBytes);
   } else {
     const float f[8] = {v.position[0], v.position[1], v.position[2], v.normal[0],
                         v.normal[1],   v.normal[2],   v.uv[0],       v.uv[1]};

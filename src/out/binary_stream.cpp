@@ -1,0 +1,188 @@
+#include "out/binary_stream.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "util/ordered_pipeline.h"
+
+namespace fdtess {
+
+void Base64Stream::write(const void* data, std::size_t bytes) {
+  encode_extended();
+  encode(static_cast<const unsigned char*>(data), bytes);
+}
+
+unsigned char* Base64Stream::extend(std::size_t bytes) {
+  encode_extended();
+  extended_.resize(bytes);
+  return extended_.data();
+}
+
+void Base64Stream::finish() {
+  encode_extended();
+  if (held_) emit(held_);
+}
+
+void Base64Stream::encode_extended() {
+  encode(extended_.data(), extended_.size());
+  extended_.clear();
+}
+
+void Base64Stream::encode(const unsigned char* p, std::size_t bytes) {
+  for (std::size_t k = 0; k < bytes; ++k) {
+    carry_[held_++] = p[k];
+    if (held_ == 3) emit(3);
+  }
+}
+
+void Base64Stream::emit(int n) {
+  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  for (int k = n; k < 3; ++k) carry_[k] = 0;
+  const std::uint32_t v = (std::uint32_t(carry_[0]) << 16) | (std::uint32_t(carry_[1]) << 8) | carry_[2];
+  char text[4] = {kAlphabet[(v >> 18) & 63], kAlphabet[(v >> 12) & 63],
+                  n > 1 ? kAlphabet[(v >> 6) & 63] : '=', n > 2 ? kAlphabet[v & 63] : '='};
+  out_.write(text, 4);
+  held_ = 0;
+}
+
+void write_vertex_records(ByteStream& out, std::span<const FloatVertex> run, bool uvs) {
+  const std::size_t stride = vertex_bytes(uvs);
+  // In pieces that fit the output's buffer.
+  const std::size_t piece = OutputFile::kBufferBytes / kVertexUvBytes;
+  for (std::size_t at = 0; at < run.size(); at += piece) {
+    const std::size_t count = std::min(piece, run.size() - at);
+    unsigned char* p = out.extend(count * stride);
+    for (std::size_t k = 0; k < count; ++k, p += stride) store_vertex_le(p, run[at + k], uvs);
+  }
+}
+
+void BinaryVertexWriter::vertices(std::span<const FloatVertex> run) {
+  bounds.add(run);
+  if (out_) write_vertex_records(*out_, run, uvs_);
+}
+
+namespace {
+
+// The two triangles of each of the n quads between two index rows, at p; returns the end.
+template <class Index>
+unsigned char* put_triangle_row(unsigned char* p, const std::uint64_t* below, const std::uint64_t* above, int n) {
+  for (int i = 0; i < n; ++i) {
+    const auto a = static_cast<Index>(below[i]), b = static_cast<Index>(below[i + 1]);
+    const auto c = static_cast<Index>(above[i + 1]), d = static_cast<Index>(above[i]);
+    for (const Index v : {a, b, c, a, c, d}) {
+      if constexpr (sizeof(Index) == 2)
+        store_le16(p, v);
+      else
+        store_le32(p, v);
+      p += sizeof(Index);
+    }
+  }
+  return p;
+}
+
+unsigned char* put_triangle_row(unsigned char* p, int index_bytes, const std::uint64_t* below,
+                                const std::uint64_t* above, int n) {
+  return index_bytes == 2 ? put_triangle_row<std::uint16_t>(p, below, above, n)
+                          : put_triangle_row<std::uint32_t>(p, below, above, n);
+}
+
+// Bytes of one row of quads as triangles.
+std::size_t row_bytes(int n, int index_bytes) { return static_cast<std::size_t>(n) * 6 * index_bytes; }
+
+// The index pass on one thread, a row at a time straight into the stream; a row longer than
+// the output's buffer (not at the supported depths) goes through a scratch row.
+void write_indices_serially(const LatticeNumbering& numbering, int index_bytes, ByteStream& out,
+                            const std::function<bool()>& cancelled) {
+  const int n = numbering.size();
+  const std::size_t bytes = row_bytes(n, index_bytes);
+  std::vector<std::uint64_t> below(n + 1), above(n + 1);
+  std::vector<unsigned char> scratch(bytes > OutputFile::kBufferBytes ? bytes : 0);
+  const FaceRange range = numbering.range();
+  for (std::uint32_t f = range.first; f < range.last; ++f) {
+    check_cancelled(cancelled);
+    for_each_index_row(numbering, f, 0, n, below, above, [&](const std::uint64_t* lo, const std::uint64_t* hi) {
+      if (scratch.empty()) {
+        put_triangle_row(out.extend(bytes), index_bytes, lo, hi, n);
+      } else {
+        put_triangle_row(scratch.data(), index_bytes, lo, hi, n);
+        out.write(scratch.data(), bytes);
+      }
+    });
+  }
+}
+
+// A block of the index pass: rows of consecutive faces, encoded on a worker thread.
+struct IndexBlock {
+  struct Rows {
+    std::uint32_t face;
+    int begin, end;
+  };
+  std::vector<Rows> rows;
+  std::vector<unsigned char> bytes;
+  std::vector<std::uint64_t> below, above;
+  int faces_begun = 0;
+};
+
+// The index pass on `threads` threads: blocks of about kBlockQuads quads are encoded in
+// parallel and written in order, so the bytes are those of the serial pass.
+void write_indices_in_parallel(const LatticeNumbering& numbering, int index_bytes, ByteStream& out,
+                               const std::function<bool()>& cancelled, int threads) {
+  constexpr std::size_t kBlockQuads = std::size_t{1} << 16;
+  const int n = numbering.size();
+  const std::size_t rows_per_block = std::max<std::size_t>(1, kBlockQuads / static_cast<std::size_t>(n));
+  std::uint32_t face = numbering.range().first;
+  int row = 0;
+  ordered_pipeline<IndexBlock>(
+      threads,
+      [&](IndexBlock& block) {
+        block.rows.clear();
+        block.faces_begun = 0;
+        std::size_t rows = 0;
+        while (face < numbering.range().last && rows < rows_per_block) {
+          if (numbering.is_hole(face)) {  // no quads, but a face of the count all the same
+            ++block.faces_begun;
+            ++face;
+            continue;
+          }
+          const int take = static_cast<int>(std::min<std::size_t>(rows_per_block - rows, static_cast<std::size_t>(n - row)));
+          block.rows.push_back({face, row, row + take});
+          if (row == 0) ++block.faces_begun;
+          rows += static_cast<std::size_t>(take);
+          row += take;
+          if (row == n) {
+            row = 0;
+            ++face;
+          }
+        }
+        return !block.rows.empty() || block.faces_begun > 0;
+      },
+      [&](IndexBlock& block) {
+        block.below.resize(static_cast<std::size_t>(n) + 1);
+        block.above.resize(static_cast<std::size_t>(n) + 1);
+        std::size_t rows = 0;
+        for (const IndexBlock::Rows& r : block.rows) rows += static_cast<std::size_t>(r.end - r.begin);
+        block.bytes.resize(rows * row_bytes(n, index_bytes));
+        unsigned char* p = block.bytes.data();
+        for (const IndexBlock::Rows& r : block.rows)
+          for_each_index_row(numbering, r.face, r.begin, r.end, block.below, block.above,
+                             [&](const std::uint64_t* lo, const std::uint64_t* hi) {
+                               p = put_triangle_row(p, index_bytes, lo, hi, n);
+                             });
+      },
+      [&](IndexBlock& block) {
+        for (int f = 0; f < block.faces_begun; ++f) check_cancelled(cancelled);
+        out.write(block.bytes.data(), block.bytes.size());
+      });
+}
+
+}  // namespace
+
+void write_triangle_indices(const LatticeNumbering& numbering, int index_bytes, ByteStream& out,
+                            const std::function<bool()>& cancelled, int threads) {
+  if (threads > 1)
+    write_indices_in_parallel(numbering, index_bytes, out, cancelled, threads);
+  else
+    write_indices_serially(numbering, index_bytes, out, cancelled);
+}
+
+}  // namespace fdtess

@@ -1,0 +1,81 @@
+#pragma once
+// The binary data of the glTF writers, the single mesh's and the asset's: a byte stream into
+// the file or into base64 text, the vertex pass as interleaved little-endian records with their
+// bounds, and the index pass as triangles, on one thread or several.
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "out/lattice_numbering.h"
+#include "out/output_file.h"
+#include "out/vertex_stream.h"
+
+namespace fdtess {
+
+// Where binary data goes.
+class ByteStream {
+ public:
+  virtual ~ByteStream() = default;
+  virtual void write(const void* data, std::size_t bytes) = 0;
+  // Room for `bytes` (at most OutputFile::kBufferBytes) at the end of the stream, which the
+  // caller fills before its next call: data encoded in place instead of copied.
+  virtual unsigned char* extend(std::size_t bytes) = 0;
+};
+
+// The output file itself.
+class FileStream final : public ByteStream {
+ public:
+  explicit FileStream(OutputFile& out) : out_(out) {}
+  void write(const void* data, std::size_t bytes) override { out_.write(data, bytes); }
+  unsigned char* extend(std::size_t bytes) override { return out_.extend(bytes); }
+
+ private:
+  OutputFile& out_;
+};
+
+// RFC 4648 base64 into the file, streamed: 3 bytes in, 4 characters out. finish() ends it.
+class Base64Stream final : public ByteStream {
+ public:
+  explicit Base64Stream(OutputFile& out) : out_(out) {}
+  void write(const void* data, std::size_t bytes) override;
+  unsigned char* extend(std::size_t bytes) override;
+  void finish();
+  static std::uint64_t encoded_size(std::uint64_t bytes) { return 4 * ((bytes + 2) / 3); }
+
+ private:
+  void encode(const unsigned char* p, std::size_t bytes);
+  void encode_extended();
+  void emit(int n);
+  OutputFile& out_;
+  unsigned char carry_[3] = {};
+  int held_ = 0;
+  std::vector<unsigned char> extended_;  // the bytes of the last extend(), not yet encoded
+};
+
+// A run of vertices as vertex_bytes(uvs) little-endian records each (store_vertex_le), encoded
+// in place.
+void write_vertex_records(ByteStream& out, std::span<const FloatVertex> run, bool uvs);
+
+// The vertex pass into a stream (or nowhere: a bounds pass), as 24-byte records, 32 with
+// texture coordinates; finds the bounds of what it writes on the way.
+class BinaryVertexWriter final : public VertexWriter {
+ public:
+  BinaryVertexWriter(ByteStream* out, bool uvs) : out_(out), uvs_(uvs) {}
+  void vertices(std::span<const FloatVertex> run) override;
+  UvOrigin uv_origin() const override { return UvOrigin::kTop; }
+  Bounds bounds;
+
+ private:
+  ByteStream* out_;  // null: bounds only
+  bool uvs_;
+};
+
+// The index pass: the two counter-clockwise triangles (a, b, c), (a, c, d) of every lattice
+// quad, as little-endian indices of `index_bytes` (2 or 4) each. With threads > 1, blocks are
+// encoded in parallel and written in order: the same bytes.
+void write_triangle_indices(const LatticeNumbering& numbering, int index_bytes, ByteStream& out,
+                            const std::function<bool()>& cancelled, int threads);
+
+}  // namespace fdtess
