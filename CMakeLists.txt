@@ -14,6 +14,7 @@ option(FDTESS_BUILD_TESTS "Build the test suite (needs GoogleTest and OpenSubdiv
 option(FDTESS_BUILD_BENCH "Build the benchmarks in bench/" OFF)
 option(FDTESS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FDTESS_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
+option(FDTESS_CGAL_CROSS_CHECK "Check every soup the analysis accepts with CGAL's own polygon-mesh test" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(FDTESS_SANITIZE)
@@ -42,6 +43,12 @@ target_link_libraries(fdtess_core PUBLIC nlohmann_json::nlohmann_json TBB::tbb T
 # The row kernel takes square roots of sums of squares, never negative: without errno to set,
 # sqrt is one instruction and the per-sample loop has no call-out branch.
 set_source_files_properties(src/tess/row_kernel.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# CGAL's is_polygon_soup_a_polygon_mesh repeats the control mesh's own analysis and takes a third
+# of the time to build a large mesh: it runs in the sanitizer and fuzzing builds, whose job is
+# to find the inputs on which the two would disagree.
+if(FDTESS_CGAL_CROSS_CHECK OR FDTESS_SANITIZE OR FDTESS_BUILD_FUZZERS)
+  target_compile_definitions(fdtess_core PRIVATE FDTESS_CGAL_CROSS_CHECK=1)
+endif()
 
 file(GLOB FDTESS_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 add_executable(fdtess ${FDTESS_CLI_SOURCES})

@@ -7,7 +7,8 @@
 // repair_polygon_soup is not used: it merges points by position and renumbers points and faces,
 // and its duplicate-face test compares positions; here indices must stay stable and distinct
 // vertices stay distinct. CGAL orients the soup (orient_polygon_soup) and builds the mesh
-// (polygon_soup_to_polygon_mesh); is_polygon_soup_a_polygon_mesh cross-checks our analysis.
+// (polygon_soup_to_polygon_mesh); in the sanitizer and fuzzing builds,
+// is_polygon_soup_a_polygon_mesh cross-checks our analysis (CMakeLists.txt).
 #include "mesh/control_mesh.h"
 
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
@@ -60,8 +61,13 @@ std::string face_list(const PolygonSoup& soup, std::span<const std::uint32_t> fa
 // agree with its root's orientation.
 class ParitySets {
  public:
-  explicit ParitySets(std::size_t n) : parent_(n), parity_(n, 0), size_(n, 1) {
+  explicit ParitySets(std::size_t n) { reset(n); }
+  // n singletons again, reusing the storage.
+  void reset(std::size_t n) {
+    parent_.resize(n);
     std::iota(parent_.begin(), parent_.end(), 0u);
+    parity_.assign(n, 0);
+    size_.assign(n, 1);
   }
 
   // The root of x and x's parity relative to it.
@@ -147,6 +153,32 @@ void find_degenerate(const PolygonSoup& soup, std::vector<std::uint8_t>& degener
   }
 }
 
+// Reorders `items` by key(item) < keys, a counting sort that keeps the order of equal keys;
+// returns the groups' offsets: group k is items[offsets[k], offsets[k + 1]). O(items + keys).
+template <class Item, class Key>
+std::vector<std::uint32_t> group_by(std::vector<Item>& items, std::size_t keys, Key&& key) {
+  std::vector<std::uint32_t> offsets(keys + 1, 0);
+  for (const Item& item : items) ++offsets[key(item) + 1];
+  std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
+  std::vector<Item> sorted(items.size());
+  std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
+  for (const Item& item : items) sorted[fill[key(item)]++] = item;
+  items = std::move(sorted);
+  return offsets;
+}
+
+// std::stable_sort for the short groups of group_by: an insertion sort below 16 items, which
+// needs no buffer.
+template <class It, class Less>
+void stable_sort_group(It begin, It end, Less&& less) {
+  if (end - begin > 16) {
+    std::stable_sort(begin, end, less);
+    return;
+  }
+  for (It i = begin + 1; i < end; ++i)
+    for (It j = i; j > begin && less(*j, *(j - 1)); --j) std::iter_swap(j, j - 1);
+}
+
 // Faces that repeat an earlier face's corner cycle, same orientation, any starting corner.
 void find_duplicates(const PolygonSoup& soup, const std::vector<std::uint8_t>& degenerate,
                      Analysis& a) {
@@ -168,13 +200,21 @@ void find_duplicates(const PolygonSoup& soup, const std::vector<std::uint8_t>& d
       if (at(f, i) != at(g, i)) return at(f, i) < at(g, i);
     return false;
   };
-  std::stable_sort(order.begin(), order.end(), less);
+  // Equal cycles share their smallest corner: sort within the groups of one smallest corner
+  // (faces stay in face order inside a group, as `order` is), not the whole list.
+  const std::vector<std::uint32_t> groups = group_by(order, soup.positions.size(),
+                                                     [&](std::uint32_t f) { return at(f, 0); });
   std::vector<std::pair<std::uint32_t, std::uint32_t>> dups;  // (duplicate, original)
-  for (std::size_t i = 1, first = 0; i < order.size(); ++i) {
-    if (less(order[first], order[i]))
-      first = i;
-    else
-      dups.push_back({order[i], order[first]});
+  for (std::size_t g = 0; g + 1 < groups.size(); ++g) {
+    const auto begin = order.begin() + groups[g], end = order.begin() + groups[g + 1];
+    if (end - begin < 2) continue;
+    stable_sort_group(begin, end, less);
+    for (auto i = begin + 1, first = begin; i < end; ++i) {
+      if (less(*first, *i))
+        first = i;
+      else
+        dups.push_back({*i, *first});
+    }
   }
   std::sort(dups.begin(), dups.end());
   for (auto [d, o] : dups) {
@@ -198,9 +238,13 @@ std::vector<EdgeUse> collect_edge_uses(const PolygonSoup& soup,
       uses.push_back({key, static_cast<std::uint32_t>(f), a < b, degenerate[f] != 0});
     }
   }
-  std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
-    return x.key != y.key ? x.key < y.key : x.face < y.face;
-  });
+  // Sorted by (key, face): grouped by the smaller vertex (uses come in face order, which the
+  // grouping keeps), then each group, about a vertex's valence long, by the larger one.
+  const std::vector<std::uint32_t> groups =
+      group_by(uses, soup.positions.size(), [](const EdgeUse& u) { return u.key >> 32; });
+  for (std::size_t g = 0; g + 1 < groups.size(); ++g)
+    stable_sort_group(uses.begin() + groups[g], uses.begin() + groups[g + 1],
+                      [](const EdgeUse& x, const EdgeUse& y) { return x.key < y.key; });
   return uses;
 }
 
@@ -209,8 +253,9 @@ void analyse_edges(const std::vector<EdgeUse>& uses, Analysis& a,
                    ParitySets& components, ParitySets& orientation,
                    std::vector<std::uint32_t>& valence) {
   SoupTopology& t = a.topology;
+  std::vector<const EdgeUse*> good;
   for (std::size_t i = 0, j = 0; i < uses.size(); i = j) {
-    std::vector<const EdgeUse*> good;
+    good.clear();
     for (j = i; j < uses.size() && uses[j].key == uses[i].key; ++j) {
       components.unite(uses[i].face, uses[j].face, 0);
       if (!uses[j].degenerate) good.push_back(&uses[j]);
@@ -257,6 +302,10 @@ void analyse_vertex_fans(const PolygonSoup& soup, const std::vector<std::uint8_t
                               c[(i + 1) % c.size()]};
   }
   std::vector<std::pair<std::uint32_t, std::uint32_t>> by_neighbour;  // (neighbour, corner)
+  // Scratch for one vertex at a time, reused.
+  ParitySets fans(0);
+  std::vector<std::uint8_t> seen;
+  std::vector<std::uint32_t> fan_faces;
   for (std::size_t v = 0; v < nv; ++v) {
     const std::uint32_t k = offset[v + 1] - offset[v];
     if (k < 2) continue;
@@ -266,18 +315,18 @@ void analyse_vertex_fans(const PolygonSoup& soup, const std::vector<std::uint8_t
       by_neighbour.push_back({around[offset[v] + i].next, i});
     }
     std::sort(by_neighbour.begin(), by_neighbour.end());
-    ParitySets fans(k);
+    fans.reset(k);
     for (std::size_t i = 1; i < by_neighbour.size(); ++i)
       if (by_neighbour[i].first == by_neighbour[i - 1].first)
         fans.unite(by_neighbour[i].second, by_neighbour[i - 1].second, 0);
-    NonManifoldVertex nm{static_cast<std::uint32_t>(v), {}};
-    std::vector<std::uint8_t> seen(k, 0);
+    fan_faces.clear();
+    seen.assign(k, 0);
     for (std::uint32_t i = 0; i < k; ++i) {  // corners are in face order: first face per fan
       const std::uint32_t root = fans.find(i).first;
-      if (!seen[root]) nm.fan_faces.push_back(around[offset[v] + i].face);
+      if (!seen[root]) fan_faces.push_back(around[offset[v] + i].face);
       seen[root] = 1;
     }
-    if (nm.fan_faces.size() > 1) t.non_manifold_vertices.push_back(std::move(nm));
+    if (fan_faces.size() > 1) t.non_manifold_vertices.push_back({static_cast<std::uint32_t>(v), fan_faces});
   }
 }
 
@@ -562,8 +611,10 @@ ControlMesh build_control_mesh(PolygonSoup soup, const ControlMeshOptions& optio
     }
     orient(soup, points, polygons, a, cm);
   }
+#if FDTESS_CGAL_CROSS_CHECK
   if (!PMP::is_polygon_soup_a_polygon_mesh(polygons))
     throw std::logic_error("soup passed the analysis but CGAL rejects it as a polygon mesh");
+#endif
   PMP::polygon_soup_to_polygon_mesh(points, polygons, cm.mesh);
   if (cm.mesh.number_of_faces() != soup.faces() ||
       cm.mesh.number_of_vertices() != soup.positions.size())
