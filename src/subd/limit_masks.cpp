@@ -29,6 +29,38 @@ struct Ring {
   int edges() const { return static_cast<int>(e.size()); }
 };
 
+// The trigonometry of Halstead's tangent masks for valence n: cos(k 2pi/n) for k = 0..n and
+// the face points' scale. The same expressions whether looked up or computed.
+struct TangentMask {
+  double face_scale = 0;
+  std::vector<double> cosines;
+};
+
+TangentMask tangent_mask(int n) {
+  const double theta = 2.0 * std::numbers::pi / n;
+  const double lambda =
+      5.0 / 16.0 + (std::cos(theta) + std::cos(theta / 2) * std::sqrt(2.0 * (9.0 + std::cos(theta)))) / 16.0;
+  TangentMask m;
+  m.face_scale = 1.0 / (4.0 * lambda - 1.0);
+  for (int k = 0; k <= n; ++k) m.cosines.push_back(std::cos(k * theta));
+  return m;
+}
+
+// Valences up to this many have their masks computed once (they run for every extraordinary
+// corner of every face); higher ones are computed per call.
+constexpr int kTabulatedValences = 64;
+
+const TangentMask& tangent_mask_of(int n, TangentMask& scratch) {
+  static const std::vector<TangentMask> table = [] {
+    std::vector<TangentMask> t(kTabulatedValences + 1);
+    for (int k = 3; k <= kTabulatedValences; ++k) t[k] = tangent_mask(k);
+    return t;
+  }();
+  if (n >= 3 && n <= kTabulatedValences) return table[n];
+  scratch = tangent_mask(n);
+  return scratch;
+}
+
 // Smooth interior vertex of valence n >= 3: Halstead's masks; the second tangent is the first
 // rotated by one face, so the pair spans the tangent plane counter-clockwise.
 LimitSample smooth_limit(const Ring& r) {
@@ -38,18 +70,18 @@ LimitSample smooth_limit(const Ring& r) {
   Vec3r pos = (1.0 - n * (ew + fw)) * r.v;
   for (int i = 0; i < n; ++i) pos = pos + ew * r.e[i] + fw * r.d[i];
 
-  const double theta = 2.0 * std::numbers::pi / n;
-  const double lambda =
-      5.0 / 16.0 + (std::cos(theta) + std::cos(theta / 2) * std::sqrt(2.0 * (9.0 + std::cos(theta)))) / 16.0;
-  const double face_scale = 1.0 / (4.0 * lambda - 1.0);
+  TangentMask scratch;
+  const TangentMask& mask = tangent_mask_of(n, scratch);
+  const double face_scale = mask.face_scale;
+  const double* cosine = mask.cosines.data();
   Tangents t{};
   for (int i = 0; i < n; ++i) {
     const int prev = (i + n - 1) % n;
     // Weights of tan1 at index i; tan2's weight at index i is tan1's at i-1.
-    const double e1 = 4.0 * std::cos(i * theta);
-    const double d1 = face_scale * (std::cos(i * theta) + std::cos((i + 1) * theta));
-    const double e2 = 4.0 * std::cos(prev * theta);
-    const double d2 = face_scale * (std::cos(prev * theta) + std::cos((prev + 1) * theta));
+    const double e1 = 4.0 * cosine[i];
+    const double d1 = face_scale * (cosine[i] + cosine[i + 1]);
+    const double e2 = 4.0 * cosine[prev];
+    const double d2 = face_scale * (cosine[prev] + cosine[prev + 1]);
     t.along = t.along + e1 * r.e[i] + d1 * r.d[i];
     t.across = t.across + e2 * r.e[i] + d2 * r.d[i];
   }
@@ -212,26 +244,31 @@ bool has_semi_sharpness(const Ring& r) {
 // from 10 on is infinite, so 10 levels always suffice.
 constexpr int kMaxDecayLevels = 10;
 
-Ring make_ring(const LocalMesh& m, const VertexRing& vr, int quad) {
-  Ring r;
+// Fills `r` (whose vectors keep their capacity from call to call) with the ring of `vr`.
+void make_ring(const LocalMesh& m, const VertexRing& vr, int quad, Ring& r) {
   r.v = m.points[vr.vertex];
   r.crease = vr.crease;
   r.boundary = vr.boundary;
+  r.e.clear();
+  r.far.clear();
+  r.d.clear();
   for (int p : vr.edges) {
     r.e.push_back(m.points[p]);
     r.far.push_back(m.point_crease[p]);
   }
   for (int p : vr.diagonals) r.d.push_back(m.points[p]);
-  r.sharpness = vr.sharpness;
+  r.sharpness.assign(vr.sharpness.begin(), vr.sharpness.end());
   r.face = std::max(0, vr.slot_of_face(quad));
-  return r;
 }
 
 }  // namespace
 
 LimitSample limit_of(const LocalMesh& mesh, const VertexRing& ring, int quad, CreaseMethod method) {
-  Ring r = make_ring(mesh, ring, quad);
-  std::vector<Vec3r> fp;
+  // Per thread, reused: this runs for every extraordinary corner of every face, and a ring
+  // allocated per call costs more than its arithmetic.
+  thread_local Ring r;
+  thread_local std::vector<Vec3r> fp;
+  make_ring(mesh, ring, quad, r);
   for (int level = 0; level < kMaxDecayLevels && has_semi_sharpness(r); ++level) refine_ring(r, method, fp);
   const VertexTransition t = vertex_transition(r.crease, r.sharpness, method);
   switch (t.parent) {
