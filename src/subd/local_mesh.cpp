@@ -21,7 +21,8 @@ void LocalMesh::reserve(std::size_t quad_count, std::size_t point_count) {
   across.reserve(quad_count);
   sharpness.reserve(quad_count);
   point_crease.reserve(point_count);
-  link_scratch_.reserve(4 * quad_count);
+  link_offsets_.reserve(point_count + 1);
+  link_edges_.reserve(4 * quad_count);
 }
 
 void VertexRing::reserve(std::size_t count) {
@@ -49,27 +50,30 @@ void LocalMesh::add_quad(const std::array<int, 4>& corners, const std::array<boo
 }
 
 void LocalMesh::link() {
-  // Sort the directed edges by their undirected key, then pair each edge with its twin. A
-  // local mesh has O(valence) quads, so sorting beats hashing here.
-  // (undirected key, directed slot 4*quad + k)
-  auto& edges = link_scratch_;
-  edges.clear();
-  for (int q = 0; q < static_cast<int>(quads.size()); ++q) {
-    for (int k = 0; k < 4; ++k) {
-      const auto a = static_cast<std::uint32_t>(quads[q][k]);
-      const auto b = static_cast<std::uint32_t>(quads[q][(k + 1) & 3]);
-      const std::uint64_t key = (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
-      edges.emplace_back(key, 4 * q + k);
-    }
-  }
-  std::sort(edges.begin(), edges.end());
+  // The twin of the directed edge a -> b is b -> a: group the directed edges (slot 4*quad + k)
+  // by their start point, a counting sort, then look for a among the few edges leaving b. A
+  // local mesh is oriented and manifold, so each edge has at most one twin; O(edges x valence).
+  const int point_count = static_cast<int>(points.size());
+  auto start = [this](int slot) { return quads[slot >> 2][slot & 3]; };
+  auto end = [this](int slot) { return quads[slot >> 2][(slot + 1) & 3]; };
+  const int slots = 4 * static_cast<int>(quads.size());
+  link_offsets_.assign(point_count + 1, 0);
+  for (int e = 0; e < slots; ++e) ++link_offsets_[start(e) + 1];
+  for (int p = 0; p < point_count; ++p) link_offsets_[p + 1] += link_offsets_[p];
+  link_edges_.resize(slots);
+  for (int e = 0; e < slots; ++e) link_edges_[link_offsets_[start(e)]++] = e;
+  for (int p = point_count; p > 0; --p) link_offsets_[p] = link_offsets_[p - 1];  // back to starts
+  link_offsets_[0] = 0;
   across.assign(quads.size(), std::array<int, 4>{-1, -1, -1, -1});
-  for (std::size_t i = 0; i + 1 < edges.size(); ++i) {
-    if (edges[i].first != edges[i + 1].first) continue;
-    const int a = edges[i].second, b = edges[i + 1].second;
-    across[a >> 2][a & 3] = b;
-    across[b >> 2][b & 3] = a;
-    ++i;
+  for (int e = 0; e < slots; ++e) {
+    const int a = start(e), b = end(e);
+    for (int t = link_offsets_[b]; t < link_offsets_[b + 1]; ++t) {
+      const int twin = link_edges_[t];
+      if (end(twin) == a) {
+        across[e >> 2][e & 3] = twin;
+        break;
+      }
+    }
   }
 }
 

@@ -42,7 +42,9 @@ struct LocalMesh {
   void link();
 
  private:
-  std::vector<std::pair<std::uint64_t, int>> link_scratch_;  // reused: no allocation per face
+  // link()'s work, reused: no allocation per face. The directed edges grouped by their start
+  // point: edges of point p are link_edges_[link_offsets_[p], link_offsets_[p + 1]).
+  std::vector<int> link_offsets_, link_edges_;
 };
 
 // The counter-clockwise ring of faces and neighbours around one vertex of a LocalMesh.
