@@ -2,6 +2,8 @@
 // out/output_file.h): each fast path gives exactly what its one-at-a-time specification gives.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -208,6 +210,33 @@ TEST(OutputFile, BytesExtendedInPlaceAndWrittenComeInTheirOrder) {
   }
   EXPECT_EQ(read_file(path), expected);
   std::remove(path.c_str());
+}
+
+TEST(OutputFile, AskForAPipeAsLargeAsItsBuffer) {
+  const std::string fifo = temp_path("fifo");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  // The reader end first, non-blocking, so that opening the writer end does not wait.
+  const int reader = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
+  ASSERT_GE(reader, 0);
+  const int before = ::fcntl(reader, F_GETPIPE_SZ);
+  {
+    OutputFile out(fifo);
+    out.write(std::string_view("ply\n"));
+    out.commit();
+  }
+  const int after = ::fcntl(reader, F_GETPIPE_SZ);
+  char text[8] = {};
+  EXPECT_EQ(::read(reader, text, sizeof text), 4);
+  EXPECT_STREQ(text, "ply\n");
+  ::close(reader);
+  std::remove(fifo.c_str());
+  std::ifstream max_size("/proc/sys/fs/pipe-max-size");
+  std::size_t allowed = 0;
+  max_size >> allowed;
+  EXPECT_LT(before, static_cast<int>(OutputFile::kBufferBytes)) << "the default pipe is smaller";
+  // Without the privilege to pass the system's limit, a limit below the buffer leaves the pipe.
+  const bool may = allowed >= OutputFile::kBufferBytes || ::geteuid() == 0;
+  EXPECT_EQ(after, may ? static_cast<int>(OutputFile::kBufferBytes) : before);
 }
 
 TEST(Base64Stream, EncodesExtendedBytesAsIfTheyWereWritten) {

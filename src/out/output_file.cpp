@@ -29,6 +29,20 @@ mode_t new_file_mode() {
   return 0666 & ~mask;
 }
 
+// A pipe holds 64 KiB by default, so each of the writer's 1 MiB writes would block and wake the
+// reader sixteen times. Asks for a pipe as large as the buffer (Linux allows an unprivileged
+// process up to /proc/sys/fs/pipe-max-size, 1 MiB by default); anything else, or a refusal,
+// leaves the output as it is.
+void enlarge_pipe(int fd, std::size_t bytes) {
+#ifdef F_SETPIPE_SZ
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && S_ISFIFO(st.st_mode)) (void)::fcntl(fd, F_SETPIPE_SZ, static_cast<int>(bytes));
+#else
+  (void)fd;
+  (void)bytes;
+#endif
+}
+
 }  // namespace
 
 void ignore_sigpipe() { ::signal(SIGPIPE, SIG_IGN); }
@@ -38,6 +52,7 @@ OutputFile::OutputFile(const std::string& path) : path_(path) {
   if (path == "-") {
     name_ = "<stdout>";
     fd_ = STDOUT_FILENO;
+    enlarge_pipe(fd_, kBufferBytes);
     return;
   }
   name_ = path;
@@ -54,6 +69,7 @@ OutputFile::OutputFile(const std::string& path) : path_(path) {
     fd_ = ::open(path.c_str(), O_WRONLY | O_CLOEXEC | (S_ISREG(st.st_mode) ? O_TRUNC : 0));
     if (fd_ < 0) fail("cannot open", errno);
     owns_fd_ = true;
+    enlarge_pipe(fd_, kBufferBytes);
     return;
   }
   if (dev) throw OutputError(name_ + ": will not create a file in /dev");
