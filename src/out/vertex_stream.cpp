@@ -206,11 +206,12 @@ static_assert(sizeof(Floats8) == sizeof(FloatVertex));
 }  // namespace
 
 // std::min and std::max of each coordinate (v < min ? v : min, min < v ? v : min), for all
-// eight floats of each vertex at once; the normal's lanes are computed and dropped.
+// eight floats of each vertex at once; the normal's lanes are computed and dropped. A free
+// function, not Bounds::add itself: Clang 14 does not link target_clones on member functions.
 __attribute__((target_clones("avx2", "default")))
-void Bounds::add(std::span<const FloatVertex> run) {
-  Floats8 lo = {min[0], min[1], min[2], 0, 0, 0, uv_min[0], uv_min[1]};
-  Floats8 hi = {max[0], max[1], max[2], 0, 0, 0, uv_max[0], uv_max[1]};
+void add_to_bounds(std::span<const FloatVertex> run, Bounds& bounds) {
+  Floats8 lo = {bounds.min[0], bounds.min[1], bounds.min[2], 0, 0, 0, bounds.uv_min[0], bounds.uv_min[1]};
+  Floats8 hi = {bounds.max[0], bounds.max[1], bounds.max[2], 0, 0, 0, bounds.uv_max[0], bounds.uv_max[1]};
   for (const FloatVertex& vertex : run) {
     Floats8 v;
     std::memcpy(&v, &vertex, sizeof v);
@@ -218,14 +219,16 @@ void Bounds::add(std::span<const FloatVertex> run) {
     hi = hi < v ? v : hi;
   }
   for (int a = 0; a < 3; ++a) {
-    min[a] = lo[a];
-    max[a] = hi[a];
+    bounds.min[a] = lo[a];
+    bounds.max[a] = hi[a];
   }
   for (int a = 0; a < 2; ++a) {
-    uv_min[a] = lo[6 + a];
-    uv_max[a] = hi[6 + a];
+    bounds.uv_min[a] = lo[6 + a];
+    bounds.uv_max[a] = hi[6 + a];
   }
 }
+
+void Bounds::add(std::span<const FloatVertex> run) { add_to_bounds(run, *this); }
 
 void check_cancelled(const std::function<bool()>& cancelled) {
   if (cancelled && cancelled()) throw Interrupted();
