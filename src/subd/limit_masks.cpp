@@ -85,7 +85,7 @@ LimitSample smooth_limit(const Ring& r) {
     t.along = t.along + e1 * r.e[i] + d1 * r.d[i];
     t.across = t.across + e2 * r.e[i] + d2 * r.d[i];
   }
-  return {pos, normalized(cross(t.along, t.across))};
+  return {pos, normalized(cross(t.along, t.across)), t.along, t.across, true};
 }
 
 // Ring subdivisions for a normal found by iteration: the error of the tangent-plane estimate
@@ -139,7 +139,7 @@ LimitSample crease_limit(const Vec3r& v, const std::vector<Vec3r>& e, const std:
   const int faces = static_cast<int>(d.size());
   const Vec3r lead = e.front(), trail = e.back();
   const Vec3r pos = (2.0 / 3.0) * v + (1.0 / 6.0) * lead + (1.0 / 6.0) * trail;
-  if (faces >= 3) return {pos, boundary_ring_normal(v, e, d, pos)};
+  if (faces >= 3) return {pos, boundary_ring_normal(v, e, d, pos), {}, {}};
 
   Tangents t{};
   t.along = 0.5 * (lead - trail);
@@ -149,7 +149,7 @@ LimitSample crease_limit(const Vec3r& v, const std::vector<Vec3r>& e, const std:
     t.across = (-4.0 / 6.0) * v + (-1.0 / 6.0) * lead + (4.0 / 6.0) * e[1] + (-1.0 / 6.0) * trail +
                (1.0 / 6.0) * d[0] + (1.0 / 6.0) * d[1];
   }
-  return {pos, normalized(cross(t.along, t.across))};
+  return {pos, normalized(cross(t.along, t.across)), {}, {}};
 }
 
 // The side of a Crease vertex that holds the face being tessellated, between sharp edges
@@ -202,14 +202,14 @@ LimitSample corner_limit(Ring r, bool converge) {
     for (int step = 0; step < kNormalRingSteps; ++step) {
       corner_ring_step(r, fp);
       const double size = ring_size(r.e);
-      if (!(size > 0)) return {v, {0, 0, 0}};
+      if (!(size > 0)) return {v, {0, 0, 0}, {}, {}};
       for (Vec3r& p : r.e) p = (1.0 / size) * p;
       for (Vec3r& p : r.d) p = (1.0 / size) * p;
     }
     r.e[out] = r.e[out] + v;
     r.e[in] = r.e[in] + v;
   }
-  return {v, normalized(cross(r.e[out] - v, r.e[in] - v))};
+  return {v, normalized(cross(r.e[out] - v, r.e[in] - v)), {}, {}};
 }
 
 // One Catmull-Clark step of the ring with the crease rules: the ring of the vertex's child is

@@ -19,6 +19,12 @@ namespace fdtess {
 struct LimitSample {
   Vec3r position;
   Vec3r normal;  // unit, oriented by the counter-clockwise face winding; zero if degenerate
+  // At a smooth vertex of three or more faces, the normal is normalized(cross(along, across))
+  // of two tangents that, like the position, are linear in the ring's points: `smooth` is set
+  // and they are kept, so that a linear map from points to samples can be tabulated
+  // (face_plan_cache.h). Zero and false at every other kind of vertex.
+  Vec3r along, across;
+  bool smooth = false;
 };
 
 // The limit of `ring.vertex` seen from `quad`, one of the ring's faces. Needs an all-quad ring

@@ -48,13 +48,13 @@ class FaceEmitter {
     CubicFd<T> column[4];       // C_a(v) = sum_b B_b(v) P[a][b]
     QuadraticFd<T> slope[4];    // C_a'(v)
     RowStarts rows;             // runs only: the row's start differences, stepped along v
+                                // (set up by start_patch_rows, row_kernel.h)
   };
 
   template <class Out>
   static constexpr bool kRuns = std::is_same_v<T, double> && requires(Out& o, RowDifferences& d) { o.run(0, 0, d, 0); };
 
   void start_columns(PatchState& s) const;
-  void start_rows(PatchState& s) const;
   void step_columns(PatchState& s) const;
   template <class Out>
   void emit_row(const PatchState& s, int j, int first_i, Out& out) const;
@@ -75,32 +75,6 @@ void FaceEmitter<T>::start_columns(PatchState& s) const {
     const auto c = bspline_coefficients(p);
     s.column[a] = cubic_start(c, s.h);
     if (derivatives_) s.slope[a] = derivative_start(c, s.h);
-  }
-}
-
-// Row-start differences of each v-difference of the columns: the map from column points to
-// row differences is linear, so applying it to the columns' k-th differences gives the k-th
-// difference of the row starts. The slopes are quadratic in v: their third difference is 0.
-template <class T>
-void FaceEmitter<T>::start_rows(PatchState& s) const {
-  if constexpr (std::is_same_v<T, double>) {
-    for (int k = 0; k < 4; ++k) {
-      Vec3<T> q[4], r[4];
-      for (int a = 0; a < 4; ++a) {
-        const CubicFd<T>& c = s.column[a];
-        const QuadraticFd<T>& sl = s.slope[a];
-        q[a] = k == 0 ? c.f : k == 1 ? c.d1 : k == 2 ? c.d2 : c.d3;
-        r[a] = k == 0 ? sl.f : k == 1 ? sl.d1 : k == 2 ? sl.d2 : Vec3<T>{};
-      }
-      const auto cq = bspline_coefficients(q);
-      QuadraticFd<T> du{};
-      CubicFd<T> dv{};
-      if (derivatives_) {
-        du = derivative_start(cq, s.h);
-        dv = cubic_start(bspline_coefficients(r), s.h);
-      }
-      s.rows.d[k] = RowDifferences::from(cubic_start(cq, s.h), du, dv);
-    }
   }
 }
 
@@ -182,8 +156,8 @@ void FaceEmitter<T>::emit(const FacePlan& plan, Out& out, int row_begin, int row
       const PlacedPatch& p = *s.patch;
       if (j < p.j0 || j > p.j0 + p.size) continue;
       if (j == p.j0) {
-        start_columns(s);
-        if constexpr (kRuns<Out>) start_rows(s);
+        if constexpr (kRuns<Out>) start_patch_rows(p.grid.data(), p.size, derivatives_, s.rows);
+        else start_columns(s);
       }
       if (wanted && p.i0 + p.size >= cursor) {
         fill_points(j, cursor, p.i0);

@@ -73,14 +73,20 @@ int NeighbourhoodGatherer::gather(FaceIndex face, LocalMesh& out) {
   local_.clear();
   faces_.clear();
   faces_.push_back(face);
-  add_face(quads_.first_halfedge[face], out);
-  for (VertexIndex corner : CGAL::vertices_around_face(m.halfedge(face), m)) {
-    for (HalfedgeIndex h : CGAL::halfedges_around_target(m.halfedge(corner), m)) {
+  const HalfedgeIndex first = quads_.first_halfedge[face];
+  add_face(first, out);
+  // The order depends on the topology alone: corners from the face's corner 0, each ring from
+  // the face's own edge at that corner, each face from its edge leaving the corner. Two faces
+  // whose neighbourhoods are alike then give the same LocalMesh but for the points, which is
+  // what lets face_plan_cache.h share one plan between them.
+  HalfedgeIndex leaving = first;
+  for (int k = 0; k < 4; ++k, leaving = m.next(leaving)) {
+    for (HalfedgeIndex h : CGAL::halfedges_around_source(leaving, m)) {
       if (m.is_border(h)) continue;
       const FaceIndex f = m.face(h);
       if (std::find(faces_.begin(), faces_.end(), f) != faces_.end()) continue;
       faces_.push_back(f);
-      add_face(m.halfedge(f), out);
+      add_face(h, out);
     }
   }
   out.link();

@@ -1,5 +1,7 @@
 #include "tess/row_kernel.h"
 
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstring>
 
@@ -115,6 +117,56 @@ void fd_row(RowDifferences& d, int count, Vec3r* positions, Vec3r* normals) {
 }
 
 namespace {
+
+// The maps from a B-spline segment's 4 control points to its forward-difference start values
+// with step h: value[k] = sum_b m[k][b] p[b] (f, Δf, Δ²f, Δ³f) and slope[k] = sum_b n[k][b] p[b]
+// (f', Δf', Δ²f'), i.e. cubic_start and derivative_start of bspline_coefficients
+// (forward_difference.h) as matrices.
+struct DifferenceMaps {
+  double m[4][4];
+  double n[3][4];
+};
+
+DifferenceMaps difference_maps(double h) {
+  // Power-basis coefficients c_i = sum_b basis[i][b] p[b].
+  constexpr double basis[4][4] = {{1.0 / 6, 4.0 / 6, 1.0 / 6, 0},
+                                  {-0.5, 0, 0.5, 0},
+                                  {0.5, -1, 0.5, 0},
+                                  {-1.0 / 6, 3.0 / 6, -3.0 / 6, 1.0 / 6}};
+  const double h2 = h * h, h3 = h2 * h;
+  // Start values as combinations of c0..c3.
+  const double value[4][4] = {{1, 0, 0, 0}, {0, h, h2, h3}, {0, 0, 2 * h2, 6 * h3}, {0, 0, 0, 6 * h3}};
+  const double slope[3][4] = {{0, 1, 0, 0}, {0, 0, 2 * h, 3 * h2}, {0, 0, 0, 6 * h2}};
+  DifferenceMaps d{};
+  for (int b = 0; b < 4; ++b)
+    for (int i = 0; i < 4; ++i) {
+      for (int k = 0; k < 4; ++k) d.m[k][b] += value[k][i] * basis[i][b];
+      for (int k = 0; k < 3; ++k) d.n[k][b] += slope[k][i] * basis[i][b];
+    }
+  return d;
+}
+
+// Per lattice size 2^0 .. 2^12 (face_plan.h's kMaxDepth).
+const DifferenceMaps& difference_maps_of(int size) {
+  static const auto table = [] {
+    std::array<DifferenceMaps, 13> t{};
+    for (int e = 0; e < 13; ++e) t[e] = difference_maps(1.0 / (1 << e));
+    return t;
+  }();
+  return table[std::countr_zero(static_cast<unsigned>(size))];
+}
+
+// A Vec3r into lanes x, y, z of a zeroed vector (24 bytes: a full-width load would read past it).
+FDTESS_INLINE void load3(V4& r, const Vec3r& v) {
+  r = V4{0, 0, 0, 0};
+  std::memcpy(&r, &v, sizeof v);
+}
+
+// out = sum_i w[i] in[i], four terms.
+FDTESS_INLINE void combine(V4& out, const double* w, const V4* in) {
+  out = w[0] * in[0] + w[1] * in[1] + w[2] * in[2] + w[3] * in[3];
+}
+
 FDTESS_INLINE void add_lanes(Lane4* a, const Lane4* b, int count) {
   for (int k = 0; k < count; ++k) {
     V4 x, y;
@@ -135,6 +187,43 @@ void step_rows(RowStarts& rows, bool tangents) {
     if (!tangents) continue;
     add_lanes(a.du, b.du, 3);
     add_lanes(a.dv, b.dv, 4);
+  }
+}
+
+__attribute__((target_clones("avx2", "default")))
+void start_patch_rows(const Vec3r* grid, int size, bool tangents, RowStarts& rows) {
+  const DifferenceMaps& d = difference_maps_of(size);
+  // Outer loop's starts: column a's k-th difference in v (q) and its slope's (r).
+  V4 q[4][4], r[3][4];
+  for (int a = 0; a < 4; ++a) {
+    V4 p[4];
+    for (int b = 0; b < 4; ++b) load3(p[b], grid[4 * b + a]);
+    for (int k = 0; k < 4; ++k) combine(q[k][a], d.m[k], p);
+    if (tangents)
+      for (int k = 0; k < 3; ++k) combine(r[k][a], d.n[k], p);
+  }
+  // Inner loop's starts: each of those, differenced along u.
+  for (int k = 0; k < 4; ++k) {
+    RowDifferences& row = rows.d[k];
+    V4 v;
+    for (int l = 0; l < 4; ++l) {
+      combine(v, d.m[l], q[k]);
+      save(row.position[l], v);
+    }
+    if (!tangents) {
+      for (Lane4& x : row.du) x = Lane4{};
+      for (Lane4& x : row.dv) x = Lane4{};
+      continue;
+    }
+    for (int l = 0; l < 3; ++l) {
+      combine(v, d.n[l], q[k]);
+      save(row.du[l], v);
+    }
+    for (int l = 0; l < 4; ++l) {
+      if (k < 3) combine(v, d.m[l], r[k]);
+      else v = V4{0, 0, 0, 0};  // the slopes are quadratic in v
+      save(row.dv[l], v);
+    }
   }
 }
 

@@ -35,6 +35,13 @@ struct RowStarts {
   RowDifferences d[4];
 };
 
+// The row starts of a bicubic patch at its first row, with step 1/size (a power of two) along
+// both parameters: the column points' forward differences in v (the paper's outer loop) and,
+// from each, the row differences in u. `grid` slot 4 b + a holds column a, row b. Both passes
+// are one linear map each (B-spline basis times the difference start), applied in SIMD; the
+// tangents are left zero when `tangents` is false.
+void start_patch_rows(const Vec3r* grid, int size, bool tangents, RowStarts& rows);
+
 // Moves `rows` to the next row: d[0] += d[1], d[1] += d[2], d[2] += d[3], member by member
 // (only the positions when `tangents` is false).
 void step_rows(RowStarts& rows, bool tangents);

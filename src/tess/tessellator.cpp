@@ -5,6 +5,7 @@
 #include <string>
 
 #include "tess/face_emitter.h"
+#include "tess/face_plan_cache.h"
 #include "tess/row_kernel.h"
 #include "tess/gather.h"
 #include "mesh/uv_mesh.h"
@@ -126,7 +127,7 @@ void check_valences(const ControlMesh& control, bool refined) {
 }  // namespace
 
 Tessellator::Tessellator(const ControlMesh& control, const TessellationOptions& options)
-    : options_(options) {
+    : options_(options), plan_cache_(std::make_shared<FacePlanCache>(options.plan_cache_bytes)) {
   const bool quads = all_quads(control);
   if (options.depth < 0 || options.depth > kMaxDepth)
     throw UsageError("depth " + std::to_string(options.depth) + " is out of range 0.." + std::to_string(kMaxDepth));
@@ -217,7 +218,10 @@ void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin
       st.plan.patches.assign(1, PlacedPatch{0, 0, st.plan.size, st.fast_grid});
     } else {
       const int quad = st.gatherer.gather(face, st.neighbourhood);
-      if (!st.planner.plan(st.neighbourhood, quad, tess_.face_depth_, st.plan))
+      const bool tabulated = tess_.options_.plan_cache_bytes > 0 &&
+                             tess_.plan_cache_->plan(st.neighbourhood, quad, tess_.face_depth_, st.planner, st.plan);
+      if (!tabulated &&
+          !st.planner.plan(st.neighbourhood, quad, tess_.face_depth_, st.plan))
         throw std::logic_error("face " + std::to_string(f) + ": incomplete neighbourhood");
     }
     st.planned_face = f;

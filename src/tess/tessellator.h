@@ -2,7 +2,8 @@
 // The tessellator: evaluates the Catmull-Clark limit surface of a control mesh on a uniform
 // lattice of 2^depth x 2^depth quads per face, by forward differencing of regular patches and
 // local splitting of irregular ones (docs/ALGORITHM.md), streaming samples to a SampleSink.
-// Memory: the quad mesh (O(input)) plus O(max valence) per run; nothing grows with the depth.
+// Memory: the quad mesh (O(input)) plus O(max valence) per run and the tables of irregular
+// faces' plans (face_plan_cache.h), which have a fixed capacity; nothing grows with the depth.
 #include <array>
 #include <cstddef>
 #include <memory>
@@ -15,6 +16,8 @@
 #include "tess/seam_sources.h"
 
 namespace fdtess {
+
+class FacePlanCache;
 
 struct TessellationOptions {
   int depth = 3;  // 0..kMaxDepth; at least 1 for a mesh with non-quad faces
@@ -29,6 +32,10 @@ struct TessellationOptions {
   std::optional<CreaseMethod> crease_method = std::nullopt;
   // How texture coordinates are subdivided (uv_mode.h); ignored when the mesh has none.
   UvMode uv = UvMode::kBoundaries;
+  // Most bytes the tables of irregular faces' plans may hold (face_plan_cache.h); 0 plans
+  // every irregular face afresh. The output is the same to rounding either way, and the same
+  // to the bit for every capacity other than 0.
+  std::size_t plan_cache_bytes = std::size_t{2} << 20;
 };
 
 class Tessellator {
@@ -78,6 +85,9 @@ class Tessellator {
   int face_depth_;
   int max_valence_ = 4;
   CreaseMethod crease_method_ = CreaseMethod::kUniform;
+  // Shared by the run's workers (it locks); a shared_ptr, whose deleter is fixed where the
+  // cache is made, so this header needs only its name.
+  std::shared_ptr<FacePlanCache> plan_cache_;
 };
 
 // The per-thread state of a tessellation: reusable buffers reserved for the mesh's largest

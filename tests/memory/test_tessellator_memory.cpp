@@ -1,6 +1,8 @@
 // The tessellator's heap use does not grow with the depth: every allocation it makes while
 // tessellating is counted, and the peak above the starting point is the same at depth 2 and
-// depth 10. This file is a test binary of its own (fdtess_memory_tests) because it replaces the
+// depth 10. Measured with the plan tables off (TessellationOptions::plan_cache_bytes = 0): a
+// table holds a face's whole plan, which has 3 sub-patches per level, so the tables do grow
+// with the depth, up to their fixed capacity (tests/test_face_plan_cache.cpp checks that bound). This file is a test binary of its own (fdtess_memory_tests) because it replaces the
 // global operator new and delete, every variant that a sanitizer runtime would otherwise mix
 // with ours.
 #include <gtest/gtest.h>
@@ -74,6 +76,7 @@ long long heap_growth_of_run(const ControlMesh& control, int depth, BoundaryMode
   TessellationOptions options;
   options.depth = depth;
   options.boundary = mode;
+  options.plan_cache_bytes = 0;
   const Tessellator tess(control, options);
   DiscardingSink sink;
   const long long before = g_live_bytes.load();

@@ -1,0 +1,251 @@
+#include "tess/face_plan_cache.h"
+
+#include <cstring>
+#include <map>
+#include <mutex>
+
+namespace fdtess {
+namespace {
+
+// Neighbourhoods with more points are planned, not tabulated: a table's size is its rows times
+// its points, and a vertex of high valence is rare enough not to need one.
+constexpr std::size_t kMaxTabulatedPoints = 64;
+
+constexpr int kRowsPerPatch = 16;
+constexpr int kRowsPerMaskPoint = 3;  // position, along, across
+
+// Whether every plan of this neighbourhood is linear in its points: no creases, no boundary
+// (their rules and limit normals are not all linear), and not too many points.
+bool tabulable(const LocalMesh& m) {
+  if (m.points.size() > kMaxTabulatedPoints) return false;
+  for (std::size_t q = 0; q < m.quads.size(); ++q)
+    for (int k = 0; k < 4; ++k)
+      if (m.boundary[q][k] || m.sharpness[q][k] != 0.0f) return false;
+  for (const PointCrease& c : m.point_crease)
+    if (c.vertex != 0.0f || c.semi_count != 0) return false;
+  return true;
+}
+
+// The topology a table depends on: the depth, the face, and the neighbourhood's quads (whose
+// point numbers NeighbourhoodGatherer gives in an order fixed by the topology).
+void make_key(const LocalMesh& m, int quad, int depth, std::vector<int>& key) {
+  key.clear();
+  key.push_back(depth);
+  key.push_back(quad);
+  key.push_back(static_cast<int>(m.points.size()));
+  for (const auto& q : m.quads) key.insert(key.end(), q.begin(), q.end());
+}
+
+// GCC's generic vectors: one 256-bit register with AVX, two 128-bit halves on the baseline. The
+// helpers take and give them by reference and are always inlined into each clone, so no call
+// passes a vector across the two clones' calling conventions.
+typedef double V4d __attribute__((vector_size(32)));
+
+inline __attribute__((always_inline)) void load4(V4d& v, const double* p) { std::memcpy(&v, p, sizeof v); }
+inline __attribute__((always_inline)) double lane_sum(const V4d& v) { return (v[0] + v[1]) + (v[2] + v[3]); }
+
+// out[r] = sum over points p of weights[r][p] * (x, y, z)[p], over each row's nonzero blocks.
+// A fixed order of additions in both clones (no fused multiply-add in either), so the machine's
+// instruction set does not change the bits.
+__attribute__((target_clones("avx2", "default")))
+void weighted_sums(const double* weights, const std::uint16_t* first_block, const std::uint16_t* last_block,
+                   int rows, int stride, const double* x, const double* y, const double* z, Vec3r* out) {
+  for (int r = 0; r < rows; ++r, weights += stride) {
+    V4d ax{}, ay{}, az{};
+    for (int b = first_block[r]; b < last_block[r]; ++b) {
+      V4d w, px, py, pz;
+      load4(w, weights + 4 * b);
+      load4(px, x + 4 * b);
+      load4(py, y + 4 * b);
+      load4(pz, z + 4 * b);
+      ax += w * px;
+      ay += w * py;
+      az += w * pz;
+    }
+    out[r] = {lane_sum(ax), lane_sum(ay), lane_sum(az)};
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<LinearFacePlan> LinearFacePlan::tabulate(const LocalMesh& neighbourhood, int quad, int depth,
+                                                         FacePlanner& planner) {
+  std::unique_ptr<LinearFacePlan> table(new LinearFacePlan);
+  LinearFacePlan& t = *table;
+  const int n = static_cast<int>(neighbourhood.points.size());
+  t.points_ = n;
+  t.stride_ = (n + 3) / 4 * 4;
+  LocalMesh basis = neighbourhood;
+  FacePlan plan;
+  std::vector<double> raw;  // every value's weights, duplicates included
+  int values = 0;
+  // Run b plans points b, b+1, b+2 as the unit vectors x, y, z (the others at the origin), so
+  // each coordinate of each planned value is the weight of one point.
+  for (int b = 0; b < n; b += 3) {
+    for (int p = 0; p < n; ++p) basis.points[p] = {double(p == b), double(p == b + 1), double(p == b + 2)};
+    if (!planner.plan(basis, quad, depth, plan)) return nullptr;
+    if (b == 0) {
+      t.size_ = plan.size;
+      for (const PlacedPatch& pp : plan.patches) t.patches_.push_back({pp.i0, pp.j0, pp.size});
+      for (const PlacedPoint& pt : plan.points) t.mask_points_.push_back({pt.i, pt.j});
+      values = kRowsPerPatch * static_cast<int>(t.patches_.size()) +
+               kRowsPerMaskPoint * static_cast<int>(t.mask_points_.size());
+      raw.assign(static_cast<std::size_t>(values) * t.stride_, 0.0);
+    }
+    if (plan.patches.size() != t.patches_.size() || plan.points.size() != t.mask_points_.size()) return nullptr;
+    auto put = [&](int value, const Vec3r& v) {
+      double* w = &raw[static_cast<std::size_t>(value) * t.stride_ + b];
+      w[0] = v.x;
+      if (b + 1 < n) w[1] = v.y;
+      if (b + 2 < n) w[2] = v.z;
+    };
+    int value = 0;
+    for (const PlacedPatch& pp : plan.patches)
+      for (const Vec3r& c : pp.grid) put(value++, c);
+    for (const PlacedPoint& pt : plan.points) {
+      if (!pt.sample.smooth) return nullptr;
+      put(value++, pt.sample.position);
+      put(value++, pt.sample.along);
+      put(value++, pt.sample.across);
+    }
+  }
+  // One row per distinct value: a control point that several sub-patches share was computed
+  // once by the planner and copied, so its weights are equal to the bit.
+  std::map<std::vector<double>, int> row_of;
+  for (int v = 0; v < values; ++v) {
+    const auto begin = raw.begin() + static_cast<std::ptrdiff_t>(v) * t.stride_;
+    std::vector<double> w(begin, begin + t.stride_);
+    const auto [it, added] = row_of.emplace(std::move(w), static_cast<int>(row_of.size()));
+    if (added) t.weights_.insert(t.weights_.end(), it->first.begin(), it->first.end());
+    t.value_of_.push_back(static_cast<std::uint16_t>(it->second));
+  }
+  // Each row's span of nonzero blocks: a sub-patch near the extraordinary corner depends only
+  // on the points around it.
+  const int rows = static_cast<int>(row_of.size());
+  t.first_block_.assign(rows, 0);
+  t.last_block_.assign(rows, 0);
+  for (int r = 0; r < rows; ++r) {
+    const double* w = &t.weights_[static_cast<std::size_t>(r) * t.stride_];
+    int first = t.stride_, last = -1;
+    for (int p = 0; p < t.stride_; ++p)
+      if (w[p] != 0.0) {
+        first = std::min(first, p);
+        last = p;
+      }
+    if (last >= 0) {
+      t.first_block_[r] = static_cast<std::uint16_t>(first / 4);
+      t.last_block_[r] = static_cast<std::uint16_t>(last / 4 + 1);
+    }
+  }
+  return table;
+}
+
+void LinearFacePlan::apply(const std::vector<Vec3r>& points, FacePlan& out) const {
+  // Per thread, reused: the points by coordinate, padded to whole blocks, and the row values.
+  thread_local std::vector<double> x, y, z;
+  thread_local std::vector<Vec3r> values;
+  x.assign(stride_, 0.0);
+  y.assign(stride_, 0.0);
+  z.assign(stride_, 0.0);
+  for (int p = 0; p < points_; ++p) {
+    x[p] = points[p].x;
+    y[p] = points[p].y;
+    z[p] = points[p].z;
+  }
+  const int rows = static_cast<int>(first_block_.size());
+  values.resize(rows);
+  weighted_sums(weights_.data(), first_block_.data(), last_block_.data(), rows, stride_, x.data(), y.data(),
+                z.data(), values.data());
+
+  // As FacePlanner::plan does: room for the most a face can need, so the heap stays flat.
+  out.patches.reserve(kMaxPlacedPatches);
+  out.points.reserve(kMaxPlacedPoints);
+  out.size = size_;
+  out.patches.clear();
+  out.points.clear();
+  const std::uint16_t* value = value_of_.data();
+  for (const Placement& p : patches_) {
+    PlacedPatch& pp = out.patches.emplace_back(PlacedPatch{p.i0, p.j0, p.size, {}});
+    for (Vec3r& c : pp.grid) c = values[*value++];
+  }
+  for (const Point& p : mask_points_) {
+    const Vec3r& position = values[value[0]];
+    const Vec3r& along = values[value[1]];
+    const Vec3r& across = values[value[2]];
+    out.points.push_back({p.i, p.j, {position, normalized(cross(along, across)), along, across, true}});
+    value += kRowsPerMaskPoint;
+  }
+}
+
+std::size_t LinearFacePlan::bytes() const {
+  return sizeof(*this) + weights_.capacity() * sizeof(double) +
+         (value_of_.capacity() + first_block_.capacity() + last_block_.capacity()) * sizeof(std::uint16_t) +
+         patches_.capacity() * sizeof(Placement) + mask_points_.capacity() * sizeof(Point);
+}
+
+std::size_t FacePlanCache::KeyHash::operator()(const Key& key) const {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the key's ints
+  for (int k : key) {
+    h ^= static_cast<std::uint32_t>(k);
+    h *= 1099511628211ull;
+  }
+  return static_cast<std::size_t>(h);
+}
+
+bool FacePlanCache::find(const Key& key, std::shared_ptr<const LinearFacePlan>& plan) const {
+  std::shared_lock lock(mutex_);
+  const auto it = entries_.find(key);
+  if (it == entries_.end()) return false;
+  it->second.last_used.store(clock_.fetch_add(1, std::memory_order_relaxed), std::memory_order_relaxed);
+  plan = it->second.plan;
+  return true;
+}
+
+void FacePlanCache::insert(const Key& key, const std::shared_ptr<const LinearFacePlan>& plan) {
+  const std::size_t bytes = (plan ? plan->bytes() : 0) + key.size() * sizeof(int) + sizeof(Entry);
+  std::unique_lock lock(mutex_);
+  if (entries_.count(key) != 0 || bytes > capacity_) return;
+  // Least recently used first. A table is a function of its key, so one evicted and built
+  // again is the same table: eviction costs time, never bits.
+  while (bytes_ + bytes > capacity_ && !entries_.empty()) {
+    auto oldest = entries_.begin();
+    for (auto it = entries_.begin(); it != entries_.end(); ++it)
+      if (it->second.last_used.load(std::memory_order_relaxed) < oldest->second.last_used.load(std::memory_order_relaxed))
+        oldest = it;
+    bytes_ -= oldest->second.bytes;
+    entries_.erase(oldest);
+  }
+  Entry& e = entries_[key];
+  e.plan = plan;
+  e.bytes = bytes;
+  e.last_used.store(clock_.fetch_add(1, std::memory_order_relaxed), std::memory_order_relaxed);
+  bytes_ += bytes;
+}
+
+bool FacePlanCache::plan(const LocalMesh& neighbourhood, int quad, int depth, FacePlanner& planner, FacePlan& out) {
+  if (!tabulable(neighbourhood)) return false;
+  thread_local Key key;
+  make_key(neighbourhood, quad, depth, key);
+  std::shared_ptr<const LinearFacePlan> table;
+  if (!find(key, table)) {
+    table = LinearFacePlan::tabulate(neighbourhood, quad, depth, planner);
+    insert(key, table);
+  }
+  if (!table) return false;
+  table->apply(neighbourhood.points, out);
+  return true;
+}
+
+std::size_t FacePlanCache::tables() const {
+  std::shared_lock lock(mutex_);
+  std::size_t n = 0;
+  for (const auto& [key, entry] : entries_) n += entry.plan != nullptr;
+  return n;
+}
+
+std::size_t FacePlanCache::bytes() const {
+  std::shared_lock lock(mutex_);
+  return bytes_;
+}
+
+}  // namespace fdtess
