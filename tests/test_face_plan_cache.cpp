@@ -1,6 +1,6 @@
 // A tabulated plan (tess/face_plan_cache.h) is the planner's plan as a linear map: for every
-// irregular face it serves, it places the same sub-patches and mask points, with the same
-// control points, limit positions and normals to rounding. A table is a function of its key
+// irregular face it serves, the emitter gives every lattice sample once, with the planner's
+// limit positions and normals to rounding (the smallest sub-patches come as lattice points). A table is a function of its key
 // alone, so the order in which faces come, and what the cache had to evict, never change a bit.
 // Neighbourhoods whose plans are not linear (creases, a boundary) are left to the planner.
 #include <gtest/gtest.h>
@@ -9,6 +9,7 @@
 #include <cmath>
 #include <memory>
 
+#include "tess/face_emitter.h"
 #include "tess/face_plan_cache.h"
 #include "tess/gather.h"
 #include "tess_test_support.h"
@@ -24,23 +25,41 @@ void expect_near(const Vec3r& a, const Vec3r& b, const char* what) {
   EXPECT_NEAR(a.z, b.z, kTolerance) << what;
 }
 
-void expect_same_plan(const FacePlan& planned, const FacePlan& tabulated) {
-  ASSERT_EQ(planned.size, tabulated.size);
-  ASSERT_EQ(planned.patches.size(), tabulated.patches.size());
-  ASSERT_EQ(planned.points.size(), tabulated.points.size());
-  for (std::size_t p = 0; p < planned.patches.size(); ++p) {
-    const PlacedPatch &a = planned.patches[p], &b = tabulated.patches[p];
-    EXPECT_EQ(a.i0, b.i0);
-    EXPECT_EQ(a.j0, b.j0);
-    EXPECT_EQ(a.size, b.size);
-    for (int m = 0; m < 16; ++m) expect_near(a.grid[m], b.grid[m], "control point");
+// Every lattice sample of a plan, as the emitter gives it, sample by sample.
+struct Samples {
+  int n = 0;
+  std::vector<Vec3r> position, normal;
+  std::vector<int> hits;
+  explicit Samples(int size) : n(size + 1), position(n * n), normal(n * n), hits(n * n) {}
+  void sample(int i, int j, const Vec3r& p, const Vec3r& du, const Vec3r& dv) {
+    put(i, j, p, normalized(cross(du, dv)));
   }
-  for (std::size_t k = 0; k < planned.points.size(); ++k) {
-    const PlacedPoint &a = planned.points[k], &b = tabulated.points[k];
-    EXPECT_EQ(a.i, b.i);
-    EXPECT_EQ(a.j, b.j);
-    expect_near(a.sample.position, b.sample.position, "limit position");
-    expect_near(a.sample.normal, b.sample.normal, "limit normal");
+  void point(int i, int j, const LimitSample& s) { put(i, j, s.position, s.normal); }
+  void end_row(int) {}
+  void put(int i, int j, const Vec3r& p, const Vec3r& nrm) {
+    position[j * n + i] = p;
+    normal[j * n + i] = nrm;
+    ++hits[j * n + i];
+  }
+};
+
+Samples samples_of(const FacePlan& plan) {
+  Samples s(plan.size);
+  FaceEmitter<double> emitter(true);
+  emitter.emit(plan, s);
+  return s;
+}
+
+void expect_same_samples(const FacePlan& planned, const FacePlan& tabulated) {
+  ASSERT_EQ(planned.size, tabulated.size);
+  const Samples a = samples_of(planned), b = samples_of(tabulated);
+  for (int k = 0; k < a.n * a.n; ++k) {
+    SCOPED_TRACE(k);
+    EXPECT_EQ(b.hits[k], 1) << "each lattice point once";
+    expect_near(a.position[k], b.position[k], "limit position");
+    EXPECT_NEAR(a.normal[k].x, b.normal[k].x, 1e-10);
+    EXPECT_NEAR(a.normal[k].y, b.normal[k].y, 1e-10);
+    EXPECT_NEAR(a.normal[k].z, b.normal[k].z, 1e-10);
   }
 }
 
@@ -88,7 +107,7 @@ TEST(FacePlanCache, TabulatedPlansMatchThePlannerOnEveryIrregularFace) {
         if (!cache.plan(neighbourhood, q, depth, planner, tabulated)) continue;
         ++served;
         SCOPED_TRACE(f);
-        expect_same_plan(planned, tabulated);
+        expect_same_samples(planned, tabulated);
       }
       EXPECT_GT(served, 0u) << "the mesh has smooth closed irregular faces for the tables";
       EXPECT_GT(cache.tables(), 0u);

@@ -1,5 +1,6 @@
 #include "tess/face_plan_cache.h"
 
+#include <algorithm>
 #include <cstring>
 #include <map>
 #include <mutex>
@@ -13,6 +14,25 @@ constexpr std::size_t kMaxTabulatedPoints = 64;
 
 constexpr int kRowsPerPatch = 16;
 constexpr int kRowsPerMaskPoint = 3;  // position, along, across
+
+// Sub-patches of at most this many quads per side, the smallest ones next to an extraordinary
+// corner, are tabulated as their (size + 1)^2 lattice points instead (position and the two
+// tangents, by the B-spline basis there): 9 rows of weights cost less than a patch's row starts
+// and the stepping of its 3 short rows.
+constexpr int kMaxSampledPatchSize = 2;
+
+// The uniform cubic B-spline basis and its derivative at t in [0, 1].
+void bspline_basis(double t, double value[4], double slope[4]) {
+  const double s = 1 - t;
+  value[0] = s * s * s / 6;
+  value[1] = (3 * t * t * t - 6 * t * t + 4) / 6;
+  value[2] = (-3 * t * t * t + 3 * t * t + 3 * t + 1) / 6;
+  value[3] = t * t * t / 6;
+  slope[0] = -s * s / 2;
+  slope[1] = (3 * t * t - 4 * t) / 2;
+  slope[2] = (-3 * t * t + 2 * t + 1) / 2;
+  slope[3] = t * t / 2;
+}
 
 // Whether every plan of this neighbourhood is linear in its points: no creases, no boundary
 // (their rules and limit normals are not all linear), and not too many points.
@@ -76,6 +96,7 @@ std::unique_ptr<LinearFacePlan> LinearFacePlan::tabulate(const LocalMesh& neighb
   t.points_ = n;
   t.stride_ = (n + 3) / 4 * 4;
   LocalMesh basis = neighbourhood;
+  basis.link();  // the caller's neighbourhood may come unlinked (NeighbourhoodGatherer::gather)
   FacePlan plan;
   std::vector<double> raw;  // every value's weights, duplicates included
   int values = 0;
@@ -109,11 +130,13 @@ std::unique_ptr<LinearFacePlan> LinearFacePlan::tabulate(const LocalMesh& neighb
       put(value++, pt.sample.across);
     }
   }
+  const std::vector<double> planned = t.sample_small_patches(raw);
+  values = static_cast<int>(planned.size() / t.stride_);
   // One row per distinct value: a control point that several sub-patches share was computed
   // once by the planner and copied, so its weights are equal to the bit.
   std::map<std::vector<double>, int> row_of;
   for (int v = 0; v < values; ++v) {
-    const auto begin = raw.begin() + static_cast<std::ptrdiff_t>(v) * t.stride_;
+    const auto begin = planned.begin() + static_cast<std::ptrdiff_t>(v) * t.stride_;
     std::vector<double> w(begin, begin + t.stride_);
     const auto [it, added] = row_of.emplace(std::move(w), static_cast<int>(row_of.size()));
     if (added) t.weights_.insert(t.weights_.end(), it->first.begin(), it->first.end());
@@ -140,6 +163,66 @@ std::unique_ptr<LinearFacePlan> LinearFacePlan::tabulate(const LocalMesh& neighb
   return table;
 }
 
+std::vector<double> LinearFacePlan::sample_small_patches(const std::vector<double>& raw) {
+  const std::size_t stride = stride_;
+  auto row = [&](int value) { return raw.begin() + static_cast<std::ptrdiff_t>(value * stride); };
+  std::vector<double> out;
+  std::vector<Placement> kept;
+  for (std::size_t p = 0; p < patches_.size(); ++p) {
+    if (patches_[p].size <= kMaxSampledPatchSize) continue;
+    kept.push_back(patches_[p]);
+    out.insert(out.end(), row(kRowsPerPatch * static_cast<int>(p)), row(kRowsPerPatch * static_cast<int>(p + 1)));
+  }
+  // Candidate points with their three rows: the planner's mask points first, then the small
+  // patches' lattice points in plan order. Where two give one lattice point (a shared border),
+  // the first is kept, so the choice is fixed by the plan.
+  struct Candidate {
+    int i, j;
+    std::size_t rows;  // offset in `sampled`
+  };
+  std::vector<Candidate> candidates;
+  std::vector<double> sampled;
+  const int first_point = kRowsPerPatch * static_cast<int>(patches_.size());
+  for (std::size_t k = 0; k < mask_points_.size(); ++k) {
+    candidates.push_back({mask_points_[k].i, mask_points_[k].j, sampled.size()});
+    const int v = first_point + kRowsPerMaskPoint * static_cast<int>(k);
+    sampled.insert(sampled.end(), row(v), row(v + kRowsPerMaskPoint));
+  }
+  for (std::size_t p = 0; p < patches_.size(); ++p) {
+    const Placement& pl = patches_[p];
+    if (pl.size > kMaxSampledPatchSize) continue;
+    for (int b = 0; b <= pl.size; ++b)
+      for (int a = 0; a <= pl.size; ++a) {
+        // Grid slot 4 j + i holds column i, row j; u runs along i (a), v along j (b).
+        double bu[4], du[4], bv[4], dv[4];
+        bspline_basis(double(a) / pl.size, bu, du);
+        bspline_basis(double(b) / pl.size, bv, dv);
+        candidates.push_back({pl.i0 + a, pl.j0 + b, sampled.size()});
+        const std::size_t at = sampled.size();
+        sampled.resize(at + kRowsPerMaskPoint * stride, 0.0);
+        for (int j = 0; j < 4; ++j)
+          for (int i = 0; i < 4; ++i) {
+            const double w[kRowsPerMaskPoint] = {bu[i] * bv[j], du[i] * bv[j], bu[i] * dv[j]};
+            const auto control = row(kRowsPerPatch * static_cast<int>(p) + 4 * j + i);
+            for (int r = 0; r < kRowsPerMaskPoint; ++r)
+              for (std::size_t c = 0; c < stride; ++c) sampled[at + r * stride + c] += w[r] * control[c];
+          }
+      }
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& x, const Candidate& y) { return x.j < y.j || (x.j == y.j && x.i < y.i); });
+  mask_points_.clear();
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    const Candidate& c = candidates[k];
+    if (k > 0 && candidates[k - 1].i == c.i && candidates[k - 1].j == c.j) continue;
+    mask_points_.push_back({c.i, c.j});
+    const auto begin = sampled.begin() + static_cast<std::ptrdiff_t>(c.rows);
+    out.insert(out.end(), begin, begin + static_cast<std::ptrdiff_t>(kRowsPerMaskPoint * stride));
+  }
+  patches_ = std::move(kept);
+  return out;
+}
+
 void LinearFacePlan::apply(const std::vector<Vec3r>& points, FacePlan& out) const {
   // Per thread, reused: the points by coordinate, padded to whole blocks, and the row values.
   thread_local std::vector<double> x, y, z;
@@ -159,7 +242,7 @@ void LinearFacePlan::apply(const std::vector<Vec3r>& points, FacePlan& out) cons
 
   // As FacePlanner::plan does: room for the most a face can need, so the heap stays flat.
   out.patches.reserve(kMaxPlacedPatches);
-  out.points.reserve(kMaxPlacedPoints);
+  out.points.reserve(std::max<std::size_t>(kMaxPlacedPoints, mask_points_.size()));
   out.size = size_;
   out.patches.clear();
   out.points.clear();

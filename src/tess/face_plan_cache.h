@@ -48,6 +48,11 @@ class LinearFacePlan {
   struct Point {
     int i, j;
   };
+  // Replaces the sub-patches of at most kMaxSampledPatchSize quads per side by their lattice
+  // points. `raw`: a row per planned value (16 per patch, then 3 per mask point); returns the
+  // rows of the values that remain, in the same layout.
+  std::vector<double> sample_small_patches(const std::vector<double>& raw);
+
   int size_ = 1;
   int points_ = 0;  // neighbourhood points
   int stride_ = 0;  // row length: points_ rounded up to whole blocks of 4
@@ -68,7 +73,7 @@ class FacePlanCache {
 
   explicit FacePlanCache(std::size_t capacity_bytes = kDefaultCapacityBytes) : capacity_(capacity_bytes) {}
 
-  // Plans face `quad` of `neighbourhood` at `depth` into `out` through a shared table, built
+  // Plans face `quad` of `neighbourhood` (linked or not) at `depth` into `out` through a shared table, built
   // with `planner` (the calling thread's) when it is missing. Returns false, leaving `out`
   // alone, when the neighbourhood is not one a table can serve: then plan with the planner.
   bool plan(const LocalMesh& neighbourhood, int quad, int depth, FacePlanner& planner, FacePlan& out);

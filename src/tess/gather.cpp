@@ -67,7 +67,7 @@ bool NeighbourhoodGatherer::gather_interior_regular(FaceIndex face, ControlGrid&
   return true;
 }
 
-int NeighbourhoodGatherer::gather(FaceIndex face, LocalMesh& out) {
+int NeighbourhoodGatherer::gather(FaceIndex face, LocalMesh& out, bool link) {
   const SurfaceMesh& m = quads_.mesh;
   out.clear();
   local_.clear();
@@ -89,7 +89,7 @@ int NeighbourhoodGatherer::gather(FaceIndex face, LocalMesh& out) {
       add_face(h, out);
     }
   }
-  out.link();
+  if (link) out.link();
   return 0;
 }
 

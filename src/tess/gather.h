@@ -14,7 +14,9 @@ class NeighbourhoodGatherer {
  public:
   explicit NeighbourhoodGatherer(const QuadMesh& quads) : quads_(quads) {}
   // Fills `out` and returns the index of `face` in it (its corner 0 is the face's corner 0).
-  int gather(FaceIndex face, LocalMesh& out);
+  // With `link` false, `out.across` is left for the caller's out.link(), which only the
+  // planner needs: a tabulated plan (face_plan_cache.h) reads the quads and points alone.
+  int gather(FaceIndex face, LocalMesh& out, bool link = true);
 
   // The fast path for the common case: when the face and its eight neighbours form a 4x4
   // grid of interior valence-4 vertices, reads the 16 control points straight off the
