@@ -146,11 +146,25 @@ DifferenceMaps difference_maps(double h) {
   return d;
 }
 
+// The maps with each weight in all four lanes, so that the passes below multiply by a vector
+// straight from memory instead of broadcasting a scalar first.
+struct LaneMaps {
+  V4 m[4][4];
+  V4 n[3][4];
+};
+
 // Per lattice size 2^0 .. 2^12 (face_plan.h's kMaxDepth).
-const DifferenceMaps& difference_maps_of(int size) {
+const LaneMaps& difference_maps_of(int size) {
   static const auto table = [] {
-    std::array<DifferenceMaps, 13> t{};
-    for (int e = 0; e < 13; ++e) t[e] = difference_maps(1.0 / (1 << e));
+    std::array<LaneMaps, 13> t{};
+    for (int e = 0; e < 13; ++e) {
+      const DifferenceMaps d = difference_maps(1.0 / (1 << e));
+      for (int k = 0; k < 4; ++k)
+        for (int b = 0; b < 4; ++b) {
+          t[e].m[k][b] = V4{d.m[k][b], d.m[k][b], d.m[k][b], d.m[k][b]};
+          if (k < 3) t[e].n[k][b] = V4{d.n[k][b], d.n[k][b], d.n[k][b], d.n[k][b]};
+        }
+    }
     return t;
   }();
   return table[std::countr_zero(static_cast<unsigned>(size))];
@@ -163,7 +177,7 @@ FDTESS_INLINE void load3(V4& r, const Vec3r& v) {
 }
 
 // out = sum_i w[i] in[i], four terms.
-FDTESS_INLINE void combine(V4& out, const double* w, const V4* in) {
+FDTESS_INLINE void combine(V4& out, const V4* w, const V4* in) {
   out = w[0] * in[0] + w[1] * in[1] + w[2] * in[2] + w[3] * in[3];
 }
 
@@ -192,7 +206,7 @@ void step_rows(RowStarts& rows, bool tangents) {
 
 __attribute__((target_clones("avx2", "default")))
 void start_patch_rows(const Vec3r* grid, int size, bool tangents, RowStarts& rows) {
-  const DifferenceMaps& d = difference_maps_of(size);
+  const LaneMaps& d = difference_maps_of(size);
   // Outer loop's starts: column a's k-th difference in v (q) and its slope's (r).
   V4 q[4][4], r[3][4];
   for (int a = 0; a < 4; ++a) {
