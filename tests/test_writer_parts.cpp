@@ -11,12 +11,14 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "out/binary_stream.h"
 #include "out/lattice_numbering.h"
 #include "out/output_file.h"
+#include "out/ply_writer.h"
 #include "out/vertex_stream.h"
 #include "tess_test_support.h"
 
@@ -113,6 +115,44 @@ TEST(Bounds, AreTheMinimumAndMaximumOfEachCoordinate) {
 
 const char* const kMeshes[] = {"data/cube.obj", "data/tri_ngon.obj", "data/open_grid.obj", "data/torus_4x4.obj"};
 
+// Samples of a face's lattice, [j][i].
+using SampleGrid = std::vector<std::vector<bool>>;
+
+// The samples on the border elements `e` (corner k, and edge k's N-1 inner samples, as
+// ElementBits name them), placed by the frame of lattice_numbering.h: the point at t along
+// edge k is (t, 0), (N, t), (N-t, N), (0, N-t) for k = 0..3, and corner k is its point at t = 0.
+SampleGrid samples_on(ElementBits e, int n) {
+  SampleGrid on(n + 1, std::vector<bool>(n + 1, false));
+  for (int k = 0; k < 4; ++k)
+    for (int t = 0; t < n; ++t) {
+      if (!(e & (t == 0 ? corner_bit(k) : edge_bit(k)))) continue;
+      const int i[4] = {t, n, n - t, 0}, j[4] = {0, t, n, n - t};
+      on[j[k]][i[k]] = true;
+    }
+  return on;
+}
+
+// The ownership rule of lattice_numbering.h, from the mesh alone: a hole owns nothing; any other
+// face owns its interior samples, and each corner and each edge of which it is the
+// lowest-numbered face that is not a hole.
+SampleGrid owned_by_rule(const QuadMesh& q, std::uint32_t f, int n) {
+  if (q.is_hole(f)) return SampleGrid(n + 1, std::vector<bool>(n + 1, false));
+  const auto earlier = [&](std::uint32_t g) { return g < f && !q.is_hole(g); };
+  ElementBits e = 0;
+  for (int k = 0; k < 4; ++k) {
+    const HalfedgeIndex h = q.face_halfedge(f, k);
+    bool corner_taken = false;
+    for (std::uint32_t g = 0; g < f; ++g) corner_taken |= earlier(g) && q.corner_number(g, q.mesh.source(h)) >= 0;
+    if (!corner_taken) e |= corner_bit(k);
+    const HalfedgeIndex o = q.mesh.opposite(h);
+    if (q.mesh.is_border(o) || !earlier(static_cast<std::uint32_t>(q.mesh.face(o).idx()))) e |= edge_bit(k);
+  }
+  SampleGrid owned = samples_on(e, n);
+  for (int j = 1; j < n; ++j)
+    for (int i = 1; i < n; ++i) owned[j][i] = true;
+  return owned;
+}
+
 // The samples of [begin, end) of row j that RowShare::for_each_run gives, one by one.
 std::vector<int> run_samples(const LatticeNumbering::RowShare& share, int n, int begin, int end) {
   std::vector<int> kept;
@@ -126,34 +166,47 @@ std::vector<int> run_samples(const LatticeNumbering::RowShare& share, int n, int
   return kept;
 }
 
-TEST(RowShare, KeepsTheSamplesThatOwnsAndOnElementsKeep) {
-  for (const char* mesh : kMeshes)
+// The samples of [begin, end) that a grid's row j marks.
+std::vector<int> marked(const SampleGrid& grid, int j, int begin, int end) {
+  std::vector<int> kept;
+  for (int i = begin; i < end; ++i)
+    if (grid[j][i]) kept.push_back(i);
+  return kept;
+}
+
+TEST(RowShare, KeepsTheSamplesTheOwnershipRuleGives) {
+  const char* const holes[] = {"tests/data/holes/catmark_hole_test1.obj", "tests/data/holes/catmark_hole_test2.obj"};
+  std::vector<const char*> meshes(std::begin(kMeshes), std::end(kMeshes));
+  meshes.insert(meshes.end(), std::begin(holes), std::end(holes));
+  int hole_faces = 0;
+  for (const char* mesh : meshes)
     for (const int depth : {1, 2, 3}) {
       SCOPED_TRACE(std::string(mesh) + " depth " + std::to_string(depth));
       const ControlMesh control = load_mesh(mesh);
       const Tessellator t(control, {depth, BoundaryMode::kEdgeAndCorner, true});
       const int n = t.lattice_size();
       const LatticeNumbering numbering(t.quad_mesh(), n);
-      // Spans of every length and start, as the tessellator's patches cut rows.
-      for (std::uint32_t f = 0; f < t.faces(); ++f)
-        for (int j = 0; j <= n; ++j)
-          for (int begin = 0; begin <= n; ++begin)
-            for (int end = begin + 1; end <= n + 1; ++end) {
-              std::vector<int> owned;
-              for (int i = begin; i < end; ++i)
-                if (numbering.owns(f, i, j)) owned.push_back(i);
-              ASSERT_EQ(run_samples(numbering.owned_in_row(f, j), n, begin, end), owned)
-                  << "face " << f << " row " << j << " [" << begin << ", " << end << ")";
-            }
-      for (ElementBits e = 0; e < 0xFF; ++e)
+      for (std::uint32_t f = 0; f < t.faces(); ++f) {
+        hole_faces += t.quad_mesh().is_hole(f);
+        const SampleGrid owned = owned_by_rule(t.quad_mesh(), f, n);
         for (int j = 0; j <= n; ++j) {
-          std::vector<int> on;
+          // Spans of every length and start, as the tessellator's patches cut rows.
+          for (int begin = 0; begin <= n; ++begin)
+            for (int end = begin + 1; end <= n + 1; ++end)
+              ASSERT_EQ(run_samples(numbering.owned_in_row(f, j), n, begin, end), marked(owned, j, begin, end))
+                  << "face " << f << " row " << j << " [" << begin << ", " << end << ")";
           for (int i = 0; i <= n; ++i)
-            if (LatticeNumbering::on_elements(e, n, i, j)) on.push_back(i);
-          ASSERT_EQ(run_samples(LatticeNumbering::elements_in_row(e, n, j), n, 0, n + 1), on)
-              << "elements " << int(e) << " row " << j;
+            ASSERT_EQ(numbering.owns(f, i, j), owned[j][i]) << "face " << f << " (" << i << ", " << j << ")";
         }
+      }
+      for (ElementBits e = 0; e < 0xFF; ++e) {
+        const SampleGrid on = samples_on(e, n);
+        for (int j = 0; j <= n; ++j)
+          ASSERT_EQ(run_samples(LatticeNumbering::elements_in_row(e, n, j), n, 0, n + 1), marked(on, j, 0, n + 1))
+              << "elements " << int(e) << " row " << j;
+      }
     }
+  EXPECT_GT(hole_faces, 0) << "the rule for holes is not exercised";
 }
 
 TEST(FaceIndices, ARowIsWhatIndexGivesSampleBySample) {
@@ -178,6 +231,100 @@ TEST(FaceIndices, ARowIsWhatIndexGivesSampleBySample) {
         }
       }
     }
+}
+
+// A stream that keeps what it is given and holds extend() to the output's buffer, as the file
+// does; once it has `limit` bytes, the next call stops the writer (throws Full), so that the
+// first rows of a lattice too large to write can be checked.
+class RecordingStream final : public ByteStream {
+ public:
+  struct Full : std::exception {};
+  explicit RecordingStream(std::size_t limit) : limit_(limit) {}
+  void write(const void* data, std::size_t bytes) override { std::memcpy(grow(bytes), data, bytes); }
+  unsigned char* extend(std::size_t bytes) override {
+    if (bytes > OutputFile::kBufferBytes) throw std::logic_error("extend past the buffer");
+    ++extends;
+    return grow(bytes);
+  }
+  std::vector<unsigned char> bytes;
+  int extends = 0;
+
+ private:
+  unsigned char* grow(std::size_t size) {
+    if (bytes.size() >= limit_) throw Full();
+    bytes.resize(bytes.size() + size);
+    return bytes.data() + bytes.size() - size;
+  }
+  std::size_t limit_;
+};
+
+// The low `size` bytes of v, little-endian.
+void put_le(std::vector<unsigned char>& out, std::uint64_t v, int size) {
+  for (int k = 0; k < size; ++k) out.push_back(static_cast<unsigned char>(v >> (8 * k)));
+}
+
+// Calls quad(a, b, c, d) for the quads of face f's rows [0, rows), from FaceIndices::index
+// sample by sample.
+template <class Quad>
+void for_quads_of_rows(const LatticeNumbering& numbering, std::uint32_t f, int rows, Quad&& quad) {
+  const LatticeNumbering::FaceIndices face(numbering, f);
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < numbering.size(); ++i)
+      quad(face.index(i, j), face.index(i + 1, j), face.index(i + 1, j + 1), face.index(i, j + 1));
+}
+
+// A lattice whose rows are longer than the output's buffer in every encoding (12 to 26 bytes a
+// quad), which no supported depth makes: the numbering alone, with no samples.
+constexpr int kLongRow = 100'000;
+static_assert(kLongRow * std::size_t{12} > OutputFile::kBufferBytes);
+
+TEST(TriangleIndices, ARowLongerThanTheBufferIsWrittenWhole) {
+  const ControlMesh control = load_mesh("data/cube.obj");
+  const Tessellator t(control, {1, BoundaryMode::kEdgeAndCorner, true});
+  const LatticeNumbering numbering(t.quad_mesh(), kLongRow);
+  constexpr int kRows = 2;
+  for (const int index_bytes : {2, 4}) {
+    std::vector<unsigned char> expected;
+    for_quads_of_rows(numbering, 0, kRows, [&](std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t d) {
+      for (const std::uint64_t v : {a, b, c, a, c, d}) put_le(expected, v, index_bytes);
+    });
+    for (const int threads : {1, 2}) {
+      SCOPED_TRACE(std::to_string(index_bytes) + "-byte indices, " + std::to_string(threads) + " threads");
+      RecordingStream out(expected.size());
+      EXPECT_THROW(write_triangle_indices(numbering, index_bytes, out, nullptr, threads), RecordingStream::Full);
+      EXPECT_TRUE(out.bytes == expected);
+      if (threads == 1) {
+        EXPECT_GT(out.extends, kRows) << "a row in one piece";
+      }
+    }
+  }
+}
+
+TEST(PlyFaces, ARowLongerThanTheBufferIsWrittenWhole) {
+  const ControlMesh control = load_mesh("data/cube.obj");
+  const Tessellator t(control, {1, BoundaryMode::kEdgeAndCorner, true});
+  const LatticeNumbering numbering(t.quad_mesh(), kLongRow);
+  constexpr int kRows = 2;
+  for (const bool triangles : {false, true}) {
+    SCOPED_TRACE(triangles ? "triangles" : "quads");
+    std::vector<unsigned char> expected;
+    const auto face = [&](std::initializer_list<std::uint64_t> corners) {
+      expected.push_back(static_cast<unsigned char>(corners.size()));
+      for (const std::uint64_t v : corners) put_le(expected, v, 4);
+    };
+    for_quads_of_rows(numbering, 0, kRows, [&](std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t d) {
+      if (triangles) {
+        face({a, b, c});
+        face({a, c, d});
+      } else {
+        face({a, b, c, d});
+      }
+    });
+    RecordingStream out(expected.size());
+    EXPECT_THROW(write_ply_faces(numbering, triangles, out, nullptr), RecordingStream::Full);
+    EXPECT_TRUE(out.bytes == expected);
+    EXPECT_GT(out.extends, kRows) << "a row in one piece";
+  }
 }
 
 std::string temp_path(const char* name) {
@@ -255,6 +402,8 @@ TEST(Base64Stream, EncodesExtendedBytesAsIfTheyWereWritten) {
     std::memcpy(stream.extend(5), data.data(), 5);
     stream.write(data.data() + 5, 3);
     std::memcpy(stream.extend(data.size() - 8), data.data() + 8, data.size() - 8);
+    // The limit of every ByteStream, as OutputFile::extend has it.
+    EXPECT_THROW(stream.extend(OutputFile::kBufferBytes + 1), std::logic_error);
     stream.finish();
     out.commit();
   }

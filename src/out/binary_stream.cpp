@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <stdexcept>
 
 #include "util/ordered_pipeline.h"
 
@@ -13,6 +14,8 @@ void Base64Stream::write(const void* data, std::size_t bytes) {
 }
 
 unsigned char* Base64Stream::extend(std::size_t bytes) {
+  // ByteStream's limit, held here as the file holds it, so that a writer is right on both.
+  if (bytes > OutputFile::kBufferBytes) throw std::logic_error("Base64Stream::extend past the buffer");
   encode_extended();
   extended_.resize(bytes);
   return extended_.data();
@@ -47,13 +50,9 @@ void Base64Stream::emit(int n) {
 
 void write_vertex_records(ByteStream& out, std::span<const FloatVertex> run, bool uvs) {
   const std::size_t stride = vertex_bytes(uvs);
-  // In pieces that fit the output's buffer.
-  const std::size_t piece = OutputFile::kBufferBytes / kVertexUvBytes;
-  for (std::size_t at = 0; at < run.size(); at += piece) {
-    const std::size_t count = std::min(piece, run.size() - at);
-    unsigned char* p = out.extend(count * stride);
-    for (std::size_t k = 0; k < count; ++k, p += stride) store_vertex_le(p, run[at + k], uvs);
-  }
+  extend_in_pieces(out, run.size(), stride, [&](unsigned char* p, std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k, p += stride) store_vertex_le(p, run[k], uvs);
+  });
 }
 
 void BinaryVertexWriter::vertices(std::span<const FloatVertex> run) {
@@ -86,27 +85,24 @@ unsigned char* put_triangle_row(unsigned char* p, int index_bytes, const std::ui
                           : put_triangle_row<std::uint32_t>(p, below, above, n);
 }
 
-// Bytes of one row of quads as triangles.
-std::size_t row_bytes(int n, int index_bytes) { return static_cast<std::size_t>(n) * 6 * index_bytes; }
+// Bytes of one quad, and of one row of quads, as triangles.
+std::size_t quad_bytes(int index_bytes) { return std::size_t{6} * static_cast<std::size_t>(index_bytes); }
+std::size_t row_bytes(int n, int index_bytes) { return static_cast<std::size_t>(n) * quad_bytes(index_bytes); }
 
-// The index pass on one thread, a row at a time straight into the stream; a row longer than
-// the output's buffer (not at the supported depths) goes through a scratch row.
+// The index pass on one thread, a row at a time straight into the stream (a row longer than
+// the output's buffer, not at the supported depths, in pieces).
 void write_indices_serially(const LatticeNumbering& numbering, int index_bytes, ByteStream& out,
                             const std::function<bool()>& cancelled) {
   const int n = numbering.size();
-  const std::size_t bytes = row_bytes(n, index_bytes);
   std::vector<std::uint64_t> below(n + 1), above(n + 1);
-  std::vector<unsigned char> scratch(bytes > OutputFile::kBufferBytes ? bytes : 0);
   const FaceRange range = numbering.range();
   for (std::uint32_t f = range.first; f < range.last; ++f) {
     check_cancelled(cancelled);
     for_each_index_row(numbering, f, 0, n, below, above, [&](const std::uint64_t* lo, const std::uint64_t* hi) {
-      if (scratch.empty()) {
-        put_triangle_row(out.extend(bytes), index_bytes, lo, hi, n);
-      } else {
-        put_triangle_row(scratch.data(), index_bytes, lo, hi, n);
-        out.write(scratch.data(), bytes);
-      }
+      extend_in_pieces(out, static_cast<std::size_t>(n), quad_bytes(index_bytes),
+                       [&](unsigned char* p, std::size_t begin, std::size_t end) {
+                         put_triangle_row(p, index_bytes, lo + begin, hi + begin, static_cast<int>(end - begin));
+                       });
     });
   }
 }

@@ -2,6 +2,7 @@
 // The binary data of the glTF writers, the single mesh's and the asset's: a byte stream into
 // the file or into base64 text, the vertex pass as interleaved little-endian records with their
 // bounds, and the index pass as triangles, on one thread or several.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -34,6 +35,18 @@ class FileStream final : public ByteStream {
  private:
   OutputFile& out_;
 };
+
+// Writes `count` items of `item_bytes` each (at most OutputFile::kBufferBytes) into `out`,
+// encoded in place by encode(p, begin, end), which puts items [begin, end) at p. In pieces that
+// extend() takes, so that a run of any length is written without a scratch copy.
+template <class Encode>
+void extend_in_pieces(ByteStream& out, std::size_t count, std::size_t item_bytes, Encode&& encode) {
+  const std::size_t piece = OutputFile::kBufferBytes / item_bytes;
+  for (std::size_t at = 0; at < count; at += piece) {
+    const std::size_t end = std::min(count, at + piece);
+    encode(out.extend((end - at) * item_bytes), at, end);
+  }
+}
 
 // RFC 4648 base64 into the file, streamed: 3 bytes in, 4 characters out. finish() ends it.
 class Base64Stream final : public ByteStream {

@@ -13,16 +13,6 @@ constexpr std::uint32_t kNoFace = std::numeric_limits<std::uint32_t>::max();
 
 void corner_point(int k, int n, int& i, int& j) { edge_point(k, 0, n, i, j); }
 
-// Which element of a face (i, j) lies on: the corner, edge or interior number as a bit, or 0
-// for the interior.
-ElementBits element_of(int n, int i, int j) {
-  const bool i_in = i > 0 && i < n, j_in = j > 0 && j < n;
-  if (i_in && j_in) return 0;
-  if (j_in) return edge_bit(i == 0 ? 3 : 1);
-  if (i_in) return edge_bit(j == 0 ? 0 : 2);
-  return corner_bit(j == 0 ? (i == 0 ? 0 : 1) : (i == 0 ? 3 : 2));
-}
-
 // Counts the samples before (i, j) in row-major order among those of the elements `b` (and of
 // the interior when `interior`): row 0 holds corner 0, edge 0 and corner 1; each inner row
 // edge 3's sample, the interior's, edge 1's; row N corner 3, edge 2 (in increasing i) and
@@ -140,12 +130,6 @@ int LatticeNumbering::corner_number(std::uint32_t f, VertexIndex v) const {
   return k;
 }
 
-bool LatticeNumbering::owns(std::uint32_t f, int i, int j) const {
-  if (quads_.is_hole(f)) return false;
-  const ElementBits e = element_of(n_, i, j);
-  return e == 0 || (ownership(f) & e);
-}
-
 namespace {
 // Row j's three runs on the elements `bits`, with the interior's inner samples when `interior`.
 LatticeNumbering::RowShare row_share(ElementBits bits, bool interior, int n, int j) {
@@ -164,8 +148,10 @@ LatticeNumbering::RowShare LatticeNumbering::elements_in_row(ElementBits element
   return row_share(elements, false, n, j);
 }
 
-bool LatticeNumbering::on_elements(ElementBits elements, int n, int i, int j) {
-  return elements & element_of(n, i, j);
+bool LatticeNumbering::owns(std::uint32_t f, int i, int j) const {
+  bool kept = false;
+  owned_in_row(f, j).for_each_run(n_, i, i + 1, [&](int, int) { kept = true; });
+  return kept;
 }
 
 std::uint64_t LatticeNumbering::index_of_owned(std::uint32_t g, int i, int j) const {

@@ -60,9 +60,6 @@ class LatticeNumbering {
   // Whether face f is a hole (QuadMesh::hole): it owns no sample and has no quads.
   bool is_hole(std::uint32_t f) const { return quads_.is_hole(f); }
 
-  // Whether face f (any face of the mesh) owns its sample (i, j).
-  bool owns(std::uint32_t f, int i, int j) const;
-
   // Which samples of one lattice row a face keeps, in three runs: i = 0, the inner samples
   // 0 < i < N, and i = N. Every row has this shape, so a writer copies whole runs instead of
   // asking about each sample.
@@ -74,6 +71,9 @@ class LatticeNumbering {
   };
   // The samples of row j that face f owns (none for a hole).
   RowShare owned_in_row(std::uint32_t f, int j) const;
+  // Whether face f (any face of the mesh) owns its sample (i, j): owned_in_row asked about one
+  // sample, so that the rule is written once.
+  bool owns(std::uint32_t f, int i, int j) const;
   // The samples of row j on the border elements named (never the interior).
   static RowShare elements_in_row(ElementBits elements, int n, int j);
 
@@ -85,8 +85,6 @@ class LatticeNumbering {
     std::uint64_t first;
   };
   const std::vector<Import>& imports() const { return imports_; }
-  // Whether (i, j) lies on one of the border elements named, never inside them all.
-  static bool on_elements(ElementBits elements, int n, int i, int j);
 
   // The indices of one face's lattice, for the index buffer: index(i, j) for any sample of a
   // face in the range, shared or not, in O(1) after an O(1) setup per face.

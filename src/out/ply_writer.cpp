@@ -1,6 +1,5 @@
 #include "out/ply_writer.h"
 
-#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -37,36 +36,6 @@ unsigned char* put_face(unsigned char* p, std::initializer_list<std::uint64_t> c
   return p;
 }
 
-// The face list, a row of lattice quads at a time, encoded in place: quads, or each quad's two
-// triangles (a, b, c), (a, c, d).
-void write_faces(const LatticeNumbering& numbering, bool triangles, ByteStream& out,
-                 const std::function<bool()>& cancelled) {
-  const int n = numbering.size();
-  const std::size_t quad_bytes = triangles ? 2 * (1 + 3 * 4) : 1 + 4 * 4;
-  // Rows in pieces that fit the output's buffer.
-  const int piece = static_cast<int>(std::min<std::size_t>(n, OutputFile::kBufferBytes / quad_bytes));
-  std::vector<std::uint64_t> below(n + 1), above(n + 1);
-  const FaceRange range = numbering.range();
-  for (std::uint32_t f = range.first; f < range.last; ++f) {
-    check_cancelled(cancelled);
-    for_each_index_row(numbering, f, 0, n, below, above, [&](const std::uint64_t* lo, const std::uint64_t* hi) {
-      for (int at = 0; at < n; at += piece) {
-        const int end = std::min(n, at + piece);
-        unsigned char* p = out.extend(static_cast<std::size_t>(end - at) * quad_bytes);
-        for (int i = at; i < end; ++i) {
-          const std::uint64_t a = lo[i], b = lo[i + 1], c = hi[i + 1], d = hi[i];
-          if (triangles) {
-            p = put_face(p, {a, b, c});
-            p = put_face(p, {a, c, d});
-          } else {
-            p = put_face(p, {a, b, c, d});
-          }
-        }
-      }
-    });
-  }
-}
-
 std::string ply_header(std::uint64_t vertices, std::uint64_t faces, bool uvs) {
   return std::string("ply\nformat binary_little_endian 1.0\ncomment fdtess ") + kVersion +
          "\nelement vertex " + std::to_string(vertices) +
@@ -78,6 +47,33 @@ std::string ply_header(std::uint64_t vertices, std::uint64_t faces, bool uvs) {
 }
 
 }  // namespace
+
+// A row of lattice quads at a time, encoded in place.
+void write_ply_faces(const LatticeNumbering& numbering, bool triangles, ByteStream& out,
+                     const std::function<bool()>& cancelled) {
+  const int n = numbering.size();
+  const std::size_t quad_bytes = triangles ? 2 * (1 + 3 * 4) : 1 + 4 * 4;
+  std::vector<std::uint64_t> below(n + 1), above(n + 1);
+  const FaceRange range = numbering.range();
+  for (std::uint32_t f = range.first; f < range.last; ++f) {
+    check_cancelled(cancelled);
+    for_each_index_row(numbering, f, 0, n, below, above, [&](const std::uint64_t* lo, const std::uint64_t* hi) {
+      // A row longer than the output's buffer (not at the supported depths) goes in pieces.
+      const auto put_quads = [&](unsigned char* p, std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+          const std::uint64_t a = lo[i], b = lo[i + 1], c = hi[i + 1], d = hi[i];
+          if (triangles) {
+            p = put_face(p, {a, b, c});
+            p = put_face(p, {a, c, d});
+          } else {
+            p = put_face(p, {a, b, c, d});
+          }
+        }
+      };
+      extend_in_pieces(out, static_cast<std::size_t>(n), quad_bytes, put_quads);
+    });
+  }
+}
 
 WriteResult write_ply(const Tessellator& tessellator, const WriteOptions& options) {
   const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size());
@@ -92,7 +88,7 @@ WriteResult write_ply(const Tessellator& tessellator, const WriteOptions& option
   PlyVertexWriter vertices(stream, uvs);
   WorkMeter meter(options, vertex_pass_faces(numbering) + numbering.range().size());
   run_vertex_pass(tessellator, numbering, vertices, meter.options().cancelled);
-  write_faces(numbering, options.triangles, stream, meter.options().cancelled);
+  write_ply_faces(numbering, options.triangles, stream, meter.options().cancelled);
   meter.finish();
   out.commit();
   WriteResult result;

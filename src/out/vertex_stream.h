@@ -135,22 +135,9 @@ void for_each_index_row(const LatticeNumbering& numbering, std::uint32_t face, i
   }
 }
 
-// Calls quad(a, b, c, d) for the lattice quads of rows [row_begin, row_end) of `face`,
-// row-major: the corners (i, j), (i+1, j), (i+1, j+1), (i, j+1), counter-clockwise like the
-// face (none for a hole), as for_each_index_row gives them.
-template <class Quad>
-void for_each_quad_in_rows(const LatticeNumbering& numbering, std::uint32_t face, int row_begin,
-                           int row_end, std::vector<std::uint64_t>& below,
-                           std::vector<std::uint64_t>& above, Quad&& quad) {
-  const int n = numbering.size();
-  for_each_index_row(numbering, face, row_begin, row_end, below, above,
-                     [&](const std::uint64_t* lo, const std::uint64_t* hi) {
-                       for (int i = 0; i < n; ++i) quad(lo[i], lo[i + 1], hi[i + 1], hi[i]);
-                     });
-}
-
-// Calls quad(a, b, c, d) for every lattice quad of the numbering's faces, in face order, then
-// as for_each_quad_in_rows. Two rows of indices are kept, O(N).
+// Calls quad(a, b, c, d) for every lattice quad of the numbering's faces, in face order, each
+// face row-major: the corners (i, j), (i+1, j), (i+1, j+1), (i, j+1), counter-clockwise like
+// the face (none for a hole). Two rows of indices are kept, O(N).
 template <class Quad>
 void for_each_quad(const LatticeNumbering& numbering, const std::function<bool()>& cancelled,
                    Quad&& quad) {
@@ -159,7 +146,9 @@ void for_each_quad(const LatticeNumbering& numbering, const std::function<bool()
   const FaceRange range = numbering.range();
   for (std::uint32_t f = range.first; f < range.last; ++f) {
     check_cancelled(cancelled);
-    for_each_quad_in_rows(numbering, f, 0, n, below, above, quad);
+    for_each_index_row(numbering, f, 0, n, below, above, [&](const std::uint64_t* lo, const std::uint64_t* hi) {
+      for (int i = 0; i < n; ++i) quad(lo[i], lo[i + 1], hi[i + 1], hi[i]);
+    });
   }
 }
 
