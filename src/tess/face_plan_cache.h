@@ -69,7 +69,7 @@ class LinearFacePlan {
 
 class FacePlanCache {
  public:
-  static constexpr std::size_t kDefaultCapacityBytes = std::size_t{2} << 20;
+  static constexpr std::size_t kDefaultCapacityBytes = std::size_t{1} << 20;
 
   explicit FacePlanCache(std::size_t capacity_bytes = kDefaultCapacityBytes) : capacity_(capacity_bytes) {}
 

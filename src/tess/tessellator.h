@@ -35,7 +35,7 @@ struct TessellationOptions {
   // Most bytes the tables of irregular faces' plans may hold (face_plan_cache.h); 0 plans
   // every irregular face afresh. The output is the same to rounding either way, and the same
   // to the bit for every capacity other than 0.
-  std::size_t plan_cache_bytes = std::size_t{2} << 20;
+  std::size_t plan_cache_bytes = std::size_t{1} << 20;
 };
 
 class Tessellator {
