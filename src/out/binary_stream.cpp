@@ -49,10 +49,18 @@ void Base64Stream::emit(int n) {
 }
 
 void write_vertex_records(ByteStream& out, std::span<const FloatVertex> run, bool uvs) {
-  const std::size_t stride = vertex_bytes(uvs);
-  extend_in_pieces(out, run.size(), stride, [&](unsigned char* p, std::size_t begin, std::size_t end) {
-    for (std::size_t k = begin; k < end; ++k, p += stride) store_vertex_le(p, run[k], uvs);
-  });
+  // Captured by value, and one loop per record layout: the byte stores may alias anything read
+  // through a reference, and a layout tested per vertex keeps the stores apart (either costs
+  // about twice the instructions per vertex).
+  if (uvs) {
+    extend_in_pieces(out, run.size(), kVertexUvBytes, [run](unsigned char* p, std::size_t begin, std::size_t end) {
+      for (std::size_t k = begin; k < end; ++k, p += kVertexUvBytes) store_vertex_le(p, run[k], true);
+    });
+  } else {
+    extend_in_pieces(out, run.size(), kVertexBytes, [run](unsigned char* p, std::size_t begin, std::size_t end) {
+      for (std::size_t k = begin; k < end; ++k, p += kVertexBytes) store_vertex_le(p, run[k], false);
+    });
+  }
 }
 
 void BinaryVertexWriter::vertices(std::span<const FloatVertex> run) {
@@ -100,7 +108,7 @@ void write_indices_serially(const LatticeNumbering& numbering, int index_bytes, 
     check_cancelled(cancelled);
     for_each_index_row(numbering, f, 0, n, below, above, [&](const std::uint64_t* lo, const std::uint64_t* hi) {
       extend_in_pieces(out, static_cast<std::size_t>(n), quad_bytes(index_bytes),
-                       [&](unsigned char* p, std::size_t begin, std::size_t end) {
+                       [lo, hi, index_bytes](unsigned char* p, std::size_t begin, std::size_t end) {
                          put_triangle_row(p, index_bytes, lo + begin, hi + begin, static_cast<int>(end - begin));
                        });
     });

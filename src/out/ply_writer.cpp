@@ -59,7 +59,8 @@ void write_ply_faces(const LatticeNumbering& numbering, bool triangles, ByteStre
     check_cancelled(cancelled);
     for_each_index_row(numbering, f, 0, n, below, above, [&](const std::uint64_t* lo, const std::uint64_t* hi) {
       // A row longer than the output's buffer (not at the supported depths) goes in pieces.
-      const auto put_quads = [&](unsigned char* p, std::size_t begin, std::size_t end) {
+      // Captured by value, so that the byte stores, which may alias, do not reload them.
+      const auto put_quads = [lo, hi, triangles](unsigned char* p, std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
           const std::uint64_t a = lo[i], b = lo[i + 1], c = hi[i + 1], d = hi[i];
           if (triangles) {
