@@ -20,6 +20,7 @@
 
 #include "io/obj_reader.h"
 #include "osd_reference.h"
+#include "tess/forward_difference.h"
 
 namespace fdtess::testing {
 namespace {
@@ -246,18 +247,6 @@ TEST(OsdReference, FarVertexEdgesRunWithTheFaceWinding) {
 
 // ---- limit values against closed forms ----
 
-// Uniform cubic B-spline basis on one span, and its derivative.
-void bspline(double t, double b[4], double d[4]) {
-  const double s = 1 - t;
-  b[0] = s * s * s / 6;
-  b[1] = (3 * t * t * t - 6 * t * t + 4) / 6;
-  b[2] = (-3 * t * t * t + 3 * t * t + 3 * t + 1) / 6;
-  b[3] = t * t * t / 6;
-  d[0] = -s * s / 2;
-  d[1] = (3 * t * t - 4 * t) / 2;
-  d[2] = (-3 * t * t + 2 * t + 1) / 2;
-  d[3] = t * t / 2;
-}
 
 // The centre face of a 3x3 grid is a regular patch: its limit is the bicubic B-spline of the
 // 16 points, whatever the boundary rule. Tolerance: a few roundings per refinement level,
@@ -274,8 +263,8 @@ TEST(OsdReference, RegularPatchIsTheBicubicBSpline) {
       for (int j = 0; j <= n; ++j)
         for (int i = 0; i <= n; ++i) {
           double bu[4], du[4], bv[4], dv[4];
-          bspline(double(i) / n, bu, du);
-          bspline(double(j) / n, bv, dv);
+          bspline_basis(double(i) / n, bu, du);
+          bspline_basis(double(j) / n, bv, dv);
           Vec3d s{}, su{}, sv{};
           for (int b = 0; b < 4; ++b)
             for (int a = 0; a < 4; ++a) {

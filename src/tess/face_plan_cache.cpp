@@ -5,6 +5,8 @@
 #include <map>
 #include <mutex>
 
+#include "tess/forward_difference.h"
+
 namespace fdtess {
 namespace {
 
@@ -21,18 +23,6 @@ constexpr int kRowsPerMaskPoint = 3;  // position, along, across
 // and the stepping of its 3 short rows.
 constexpr int kMaxSampledPatchSize = 2;
 
-// The uniform cubic B-spline basis and its derivative at t in [0, 1].
-void bspline_basis(double t, double value[4], double slope[4]) {
-  const double s = 1 - t;
-  value[0] = s * s * s / 6;
-  value[1] = (3 * t * t * t - 6 * t * t + 4) / 6;
-  value[2] = (-3 * t * t * t + 3 * t * t + 3 * t + 1) / 6;
-  value[3] = t * t * t / 6;
-  slope[0] = -s * s / 2;
-  slope[1] = (3 * t * t - 4 * t) / 2;
-  slope[2] = (-3 * t * t + 2 * t + 1) / 2;
-  slope[3] = t * t / 2;
-}
 
 // Whether every plan of this neighbourhood is linear in its points: no creases, no boundary
 // (their rules and limit normals are not all linear), and not too many points.

@@ -48,6 +48,20 @@ CubicCoefficients<T> bspline_coefficients(const Vec3<T>* p) {
           half * (p[0] - two * p[1] + p[2]), sixth * (three * (p[1] - p[2]) + p[3] - p[0])};
 }
 
+// The uniform cubic B-spline basis at t in [0, 1] and its derivative: C(t) = sum_b value[b] p[b]
+// and C'(t) = sum_b slope[b] p[b], for a segment evaluated at one point rather than stepped.
+inline void bspline_basis(double t, double value[4], double slope[4]) {
+  const double s = 1 - t;
+  value[0] = s * s * s / 6;
+  value[1] = (3 * t * t * t - 6 * t * t + 4) / 6;
+  value[2] = (-3 * t * t * t + 3 * t * t + 3 * t + 1) / 6;
+  value[3] = t * t * t / 6;
+  slope[0] = -s * s / 2;
+  slope[1] = (3 * t * t - 4 * t) / 2;
+  slope[2] = (-3 * t * t + 2 * t + 1) / 2;
+  slope[3] = t * t / 2;
+}
+
 // Start values of C(t) at t = 0 with step h.
 template <class T>
 CubicFd<T> cubic_start(const CubicCoefficients<T>& c, T h) {
