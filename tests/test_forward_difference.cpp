@@ -74,10 +74,10 @@ struct DirectComparison {
 struct DirectComparisonOfRuns : DirectComparison {
   using DirectComparison::DirectComparison;
   std::vector<Vec3r> p, n;
-  void run(int i, int j, RowDifferences& d, int count) {
+  void run(int i, int j, const RowDifferences& d, int skip, int count) {
     p.resize(count + kRowKernelSlack);
     n.resize(count + kRowKernelSlack);
-    fd_row(d, count, p.data(), n.data());
+    fd_row(d, skip, count, p.data(), n.data());
     for (int k = 0; k < count; ++k) check(i + k, j, p[k], n[k]);
   }
 };

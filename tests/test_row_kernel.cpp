@@ -43,22 +43,24 @@ void expect_same_state(const RowDifferences& a, const RowDifferences& b, bool wi
 TEST(RowKernel, GivesTheReferenceBitsWithAndWithoutNormals) {
   std::mt19937 rng(11);
   for (int count : {1, 2, 3, 7, 64, 65, 256, 4097}) {
-    for (bool with_normals : {true, false}) {
-      const RowDifferences start = random_start(rng);
-      RowDifferences fast = start, reference = start;
-      std::vector<Vec3r> p_fast(count + kRowKernelSlack), n_fast(count + kRowKernelSlack);
-      std::vector<Vec3r> p_ref(count), n_ref(count);
-      fd_row(fast, count, p_fast.data(), with_normals ? n_fast.data() : nullptr);
-      fd_row_reference(reference, count, p_ref.data(), with_normals ? n_ref.data() : nullptr);
-      int position_mismatches = 0, normal_mismatches = 0;
-      for (int k = 0; k < count; ++k) {
-        position_mismatches += !same_bits(p_fast[k], p_ref[k]);
-        if (with_normals) normal_mismatches += !same_bits(n_fast[k], n_ref[k]);
+    for (int skip : {0, 1, 3}) {
+      for (bool with_normals : {true, false}) {
+        const RowDifferences start = random_start(rng);
+        RowDifferences fast, reference = start;
+        std::vector<Vec3r> p_fast(count + kRowKernelSlack), n_fast(count + kRowKernelSlack);
+        std::vector<Vec3r> p_ref(count + skip), n_ref(count + skip);
+        fd_row(start, skip, count, p_fast.data(), with_normals ? n_fast.data() : nullptr, &fast);
+        fd_row_reference(reference, count + skip, p_ref.data(), with_normals ? n_ref.data() : nullptr);
+        int position_mismatches = 0, normal_mismatches = 0;
+        for (int k = 0; k < count; ++k) {
+          position_mismatches += !same_bits(p_fast[k], p_ref[skip + k]);
+          if (with_normals) normal_mismatches += !same_bits(n_fast[k], n_ref[skip + k]);
+        }
+        EXPECT_EQ(position_mismatches, 0) << "count " << count << " skip " << skip;
+        EXPECT_EQ(normal_mismatches, 0) << "count " << count << " skip " << skip;
+        // The state left for the next run must match too: a row is cut into runs at span ends.
+        expect_same_state(fast, reference, with_normals);
       }
-      EXPECT_EQ(position_mismatches, 0) << "count " << count;
-      EXPECT_EQ(normal_mismatches, 0) << "count " << count;
-      // The state left for the next run must match too: a row is cut into runs at span ends.
-      expect_same_state(fast, reference, with_normals);
     }
   }
 }
@@ -69,9 +71,25 @@ TEST(RowKernel, GivesAZeroNormalWhereTheTangentsAreParallel) {
   d.du[0] = {1, 0, 0, 0};
   d.dv[0] = {2, 0, 0, 0};  // parallel to du: no normal
   Vec3r p[1 + kRowKernelSlack], n[1 + kRowKernelSlack];
-  fd_row(d, 1, p, n);
+  fd_row(d, 0, 1, p, n);
   EXPECT_TRUE(same_bits(n[0], Vec3r{0, 0, 0}));
   EXPECT_TRUE(same_bits(p[0], Vec3r{1, 2, 3}));
+}
+
+TEST(RowKernel, GivesAPositiveZeroNormalAtTheOneDegenerateSampleOfARow) {
+  // du = (1, 0, 0) and dv = (0, k - 5, 0) at sample k: the normal is (0, 0, k - 5) / |k - 5|,
+  // flipping at sample 5, where it is zero, with every bit clear (not -0).
+  RowDifferences d{};
+  d.du[0] = {1, 0, 0, 0};
+  d.dv[0] = {0, -5, 0, 0};
+  d.dv[1] = {0, 1, 0, 0};
+  constexpr int kCount = 11;
+  Vec3r p[kCount + kRowKernelSlack], n[kCount + kRowKernelSlack];
+  fd_row(d, 0, kCount, p, n);
+  for (int k = 0; k < kCount; ++k) {
+    const Vec3r expected = k == 5 ? Vec3r{0, 0, 0} : Vec3r{0, 0, k < 5 ? -1.0 : 1.0};
+    EXPECT_TRUE(same_bits(n[k], expected)) << "sample " << k << ": " << n[k].x << " " << n[k].y << " " << n[k].z;
+  }
 }
 
 TEST(RowKernel, WritesNothingPastItsSlack) {
@@ -79,7 +97,7 @@ TEST(RowKernel, WritesNothingPastItsSlack) {
   RowDifferences d = random_start(rng);
   constexpr int kCount = 10;
   std::vector<Vec3r> p(kCount + kRowKernelSlack + 2, Vec3r{7, 7, 7}), n(p);
-  fd_row(d, kCount, p.data(), n.data());
+  fd_row(d, 0, kCount, p.data(), n.data());
   for (std::size_t k = kCount + kRowKernelSlack; k < p.size(); ++k) {
     EXPECT_TRUE(same_bits(p[k], Vec3r{7, 7, 7})) << k;
     EXPECT_TRUE(same_bits(n[k], Vec3r{7, 7, 7})) << k;
@@ -102,9 +120,9 @@ struct Recorder {
 template <>
 struct Recorder<true> : Recorder<false> {
   using Recorder<false>::Recorder;
-  void run(int i, int j, RowDifferences& d, int count) {
+  void run(int i, int j, const RowDifferences& d, int skip, int count) {
     std::vector<Vec3r> p(count + kRowKernelSlack), n(count + kRowKernelSlack);
-    fd_row(d, count, p.data(), n.data());
+    fd_row(d, skip, count, p.data(), n.data());
     for (int k = 0; k < count; ++k) {
       positions[j * (size + 1) + i + k] = p[k];
       normals[j * (size + 1) + i + k] = n[k];

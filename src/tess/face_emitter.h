@@ -10,7 +10,8 @@
 //   out.point(i, j, const LimitSample&)  (a lattice point evaluated by limit masks)
 //   out.end_row(j)
 // In double, an `Out` that also has
-//   out.run(i, j, RowDifferences& d, count)  (samples i .. i+count-1 of row j, from d)
+//   out.run(i, j, const RowDifferences& d, skip, count)
+//     (samples i .. i+count-1 of row j: d's samples skip .. skip+count-1, d's current one being 0)
 // gets each patch's part of a row as one run instead, for tess/row_kernel.h to write in one
 // tight loop. Runs are also forward-differenced from row to row: a row's start differences
 // along u are linear in the four column points, so they are cubics in v too, and stepping them
@@ -33,6 +34,8 @@ class FaceEmitter {
   explicit FaceEmitter(bool derivatives) : derivatives_(derivatives) {
     states_.reserve(kMaxPlacedPatches);
     order_.reserve(kMaxPlacedPatches);
+    by_first_row_.reserve(kMaxPlacedPatches);
+    live_.reserve(kMaxPlacedPatches);
   }
 
   // Emits rows [row_begin, row_end) of the face (all of them by default). Rows before
@@ -52,7 +55,7 @@ class FaceEmitter {
   };
 
   template <class Out>
-  static constexpr bool kRuns = std::is_same_v<T, double> && requires(Out& o, RowDifferences& d) { o.run(0, 0, d, 0); };
+  static constexpr bool kRuns = std::is_same_v<T, double> && requires(Out& o, const RowDifferences& d) { o.run(0, 0, d, 0, 0); };
 
   void start_columns(PatchState& s) const;
   void step_columns(PatchState& s) const;
@@ -62,6 +65,8 @@ class FaceEmitter {
   bool derivatives_;
   std::vector<PatchState> states_;
   std::vector<const PlacedPatch*> order_;
+  std::vector<std::size_t> by_first_row_;  // states_ indices by first row
+  std::vector<std::size_t> live_;          // states_ indices of the current row's patches
 };
 
 template <class T>
@@ -91,11 +96,9 @@ template <class Out>
 void FaceEmitter<T>::emit_row(const PatchState& s, int j, int first_i, Out& out) const {
   const int i0 = s.patch->i0, n = s.patch->size;
   if constexpr (kRuns<Out>) {
-    RowDifferences d = s.rows.d[0];
     // The run starts after the samples a patch to the left already gave (at most its border).
     const int skip = std::max(first_i - i0, 0);
-    for (int i = 0; i < skip; ++i) d.step();
-    if (skip <= n) out.run(i0 + skip, j, d, n + 1 - skip);
+    if (skip <= n) out.run(i0 + skip, j, s.rows.d[0], skip, n + 1 - skip);
     return;
   }
   Vec3<T> q[4], r[4];
@@ -148,13 +151,24 @@ void FaceEmitter<T>::emit(const FacePlan& plan, Out& out, int row_begin, int row
       out.point(cursor, j, points[point].sample);
     }
   };
+  // The patches that row j crosses, in the order above: they join at their first row and
+  // leave after their last, so a row visits only its own.
+  by_first_row_.resize(active);
+  for (std::size_t k = 0; k < active; ++k) by_first_row_[k] = k;
+  std::stable_sort(by_first_row_.begin(), by_first_row_.end(),
+                   [&](std::size_t x, std::size_t y) { return states_[x].patch->j0 < states_[y].patch->j0; });
+  live_.clear();
+  std::size_t joining = 0;
   for (int j = 0; j < row_end; ++j) {
     const bool wanted = j >= row_begin;
+    for (; joining < active && states_[by_first_row_[joining]].patch->j0 == j; ++joining) {
+      const std::size_t k = by_first_row_[joining];
+      live_.insert(std::upper_bound(live_.begin(), live_.end(), k), k);
+    }
     int cursor = 0;
-    for (std::size_t k = 0; k < active; ++k) {
+    for (const std::size_t k : live_) {
       PatchState& s = states_[k];
       const PlacedPatch& p = *s.patch;
-      if (j < p.j0 || j > p.j0 + p.size) continue;
       if (j == p.j0) {
         if constexpr (kRuns<Out>) start_patch_rows(p.grid.data(), p.size, derivatives_, s.rows);
         else start_columns(s);
@@ -169,6 +183,7 @@ void FaceEmitter<T>::emit(const FacePlan& plan, Out& out, int row_begin, int row
         else step_columns(s);
       }
     }
+    std::erase_if(live_, [&](std::size_t k) { return states_[k].patch->j0 + states_[k].patch->size == j; });
     if (!wanted) continue;
     fill_points(j, cursor, plan.size + 1);
     out.end_row(j);

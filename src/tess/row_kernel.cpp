@@ -1,5 +1,6 @@
 #include "tess/row_kernel.h"
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
@@ -23,27 +24,14 @@ FDTESS_INLINE void save(Lane4& out, const V4& v) { std::memcpy(static_cast<void*
 // Stores lanes x, y, z at `out` and lane w over the next element's x (see kRowKernelSlack).
 FDTESS_INLINE void store(Vec3r* out, const V4& v) { std::memcpy(static_cast<void*>(out), &v, sizeof v); }
 
-// normalized(cross(a, b)) of util/vec3.h, lane by lane in the same order.
 // Lanes (x, y, z, w) reordered: GCC and Clang name the same shuffle differently.
 #if defined(__clang__)
 #define FDTESS_SHUFFLE(v, a, b, c, d) __builtin_shufflevector(v, v, a, b, c, d)
+#define FDTESS_SHUFFLE2(v, w, a, b, c, d) __builtin_shufflevector(v, w, a, b, c, d)
 #else
 #define FDTESS_SHUFFLE(v, a, b, c, d) __builtin_shuffle(v, I4{a, b, c, d})
+#define FDTESS_SHUFFLE2(v, w, a, b, c, d) __builtin_shuffle(v, w, I4{a, b, c, d})
 #endif
-
-FDTESS_INLINE void unit_normal(V4& n, const V4& a, const V4& b) {
-  const V4 a_yzx = FDTESS_SHUFFLE(a, 1, 2, 0, 3), a_zxy = FDTESS_SHUFFLE(a, 2, 0, 1, 3);
-  const V4 b_yzx = FDTESS_SHUFFLE(b, 1, 2, 0, 3), b_zxy = FDTESS_SHUFFLE(b, 2, 0, 1, 3);
-  const V4 c = a_yzx * b_zxy - a_zxy * b_yzx;
-  const V4 sq = c * c;
-  const double len = std::sqrt(sq[0] + sq[1] + sq[2]);
-  if (!(len > 0)) {
-    n = V4{0, 0, 0, 0};
-    return;
-  }
-  const double inv = 1.0 / len;
-  n = c * inv;
-}
 
 Lane4 lane4(const Vec3r& v) { return {v.x, v.y, v.z, 0}; }
 Vec3r vec3(const Lane4& v) { return {v.x, v.y, v.z}; }
@@ -69,14 +57,73 @@ void RowDifferences::step() {
   for (int k = 0; k < 3; ++k) add(dv[k], dv[k + 1]);
 }
 
+namespace {
+
+// Normals are finished in blocks of samples: the first pass forward-differences the block,
+// writing the positions and the raw cross products; the second takes the lengths, square roots
+// and reciprocals four samples to a vector. One sample at a time, the square root and the
+// divide bound the kernel (the slowest instructions in it, and they do not fully pipeline);
+// four to a vector they cost about a quarter as much per sample. The operations per sample are
+// the same, so are the bits.
+constexpr int kNormalBlock = 64;
+
+// Steps the position's differences `count` times without writing a sample.
+FDTESS_INLINE void skip_positions(V4& p, V4& p1, V4& p2, const V4& p3, int count) {
+  for (int k = 0; k < count; ++k) {
+    p += p1;
+    p1 += p2;
+    p2 += p3;
+  }
+}
+
+// Unit normals of four raw cross products c[0..4) into normals[0..count), count <= 4: the
+// squared lengths from a transpose (x, y and z of the four in one vector each), then the
+// square roots and reciprocals in one vector each. Clears the lanes of `positive` whose length
+// is not positive: their normals written here are not yet right (see finish_normals).
+FDTESS_INLINE void finish_four(const V4* c, int count, Vec3r* normals, I4& positive) {
+  const V4 xz01 = FDTESS_SHUFFLE2(c[0], c[1], 0, 4, 2, 6), yw01 = FDTESS_SHUFFLE2(c[0], c[1], 1, 5, 3, 7);
+  const V4 xz23 = FDTESS_SHUFFLE2(c[2], c[3], 0, 4, 2, 6), yw23 = FDTESS_SHUFFLE2(c[2], c[3], 1, 5, 3, 7);
+  const V4 x = FDTESS_SHUFFLE2(xz01, xz23, 0, 1, 4, 5), z = FDTESS_SHUFFLE2(xz01, xz23, 2, 3, 6, 7);
+  const V4 y = FDTESS_SHUFFLE2(yw01, yw23, 0, 1, 4, 5);
+  const V4 squared = x * x + y * y + z * z;
+  const V4 len = V4{__builtin_sqrt(squared[0]), __builtin_sqrt(squared[1]), __builtin_sqrt(squared[2]),
+                    __builtin_sqrt(squared[3])};
+  const V4 inv = 1.0 / len;
+  store(normals, c[0] * inv[0]);
+  if (count > 1) store(normals + 1, c[1] * inv[1]);
+  if (count > 2) store(normals + 2, c[2] * inv[2]);
+  if (count > 3) store(normals + 3, c[3] * inv[3]);
+  positive &= len > 0;
+}
+
+// The unit normals of `count` raw cross products; `cross` has room for 3 more. Where a length
+// is not positive the normal is zero, as normalized() of util/vec3.h gives: one test for the
+// whole block, and the rare block that has such a sample is done again one sample at a time.
+FDTESS_INLINE void finish_normals(V4* cross, int count, Vec3r* normals) {
+  for (int l = 0; l < 3; ++l) cross[count + l] = V4{1, 0, 0, 0};  // unit lanes past the end
+  I4 positive = {-1, -1, -1, -1};
+  int k = 0;
+  for (; k + 4 <= count; k += 4) finish_four(cross + k, 4, normals + k, positive);
+  if (k < count) finish_four(cross + k, count - k, normals + k, positive);
+  if (__builtin_expect((positive[0] & positive[1] & positive[2] & positive[3]) == -1, 1)) return;
+  for (k = 0; k < count; ++k) {
+    const V4 c = cross[k], sq = c * c;
+    const double len = __builtin_sqrt(sq[0] + sq[1] + sq[2]);
+    store(normals + k, len > 0 ? c * (1.0 / len) : V4{0, 0, 0, 0});
+  }
+}
+
+}  // namespace
+
 __attribute__((target_clones("avx2", "default")))
-void fd_row(RowDifferences& d, int count, Vec3r* positions, Vec3r* normals) {
+void fd_row(const RowDifferences& d, int skip, int count, Vec3r* positions, Vec3r* normals, RowDifferences* next) {
   V4 p, p1, p2, p3;
   load(p, d.position[0]);
   load(p1, d.position[1]);
   load(p2, d.position[2]);
   load(p3, d.position[3]);
   if (normals == nullptr) {
+    skip_positions(p, p1, p2, p3, skip);
     for (int k = 0; k < count; ++k) {
       store(positions + k, p);
       p += p1;
@@ -84,7 +131,7 @@ void fd_row(RowDifferences& d, int count, Vec3r* positions, Vec3r* normals) {
       p2 += p3;
     }
   } else {
-    V4 u, u1, u2, v, v1, v2, v3, n;
+    V4 u, u1, u2, v, v1, v2, v3;
     load(u, d.du[0]);
     load(u1, d.du[1]);
     load(u2, d.du[2]);
@@ -92,10 +139,7 @@ void fd_row(RowDifferences& d, int count, Vec3r* positions, Vec3r* normals) {
     load(v1, d.dv[1]);
     load(v2, d.dv[2]);
     load(v3, d.dv[3]);
-    for (int k = 0; k < count; ++k) {
-      store(positions + k, p);
-      unit_normal(n, u, v);
-      store(normals + k, n);
+    for (int k = 0; k < skip; ++k) {
       p += p1;
       p1 += p2;
       p2 += p3;
@@ -105,15 +149,43 @@ void fd_row(RowDifferences& d, int count, Vec3r* positions, Vec3r* normals) {
       v1 += v2;
       v2 += v3;
     }
-    save(d.du[0], u);
-    save(d.du[1], u1);
-    save(d.dv[0], v);
-    save(d.dv[1], v1);
-    save(d.dv[2], v2);
+    V4 cross[kNormalBlock + 3];  // not Lane4, whose initialisers would clear it on every call
+    for (int first = 0; first < count; first += kNormalBlock) {
+      const int m = std::min(count - first, kNormalBlock);
+      for (int k = 0; k < m; ++k) {
+        store(positions + first + k, p);
+        // cross(u, v) as (z, x, y) from one shuffle of each, then put in order: the same
+        // products and differences as util/vec3.h's cross.
+        const V4 c_zxy = u * FDTESS_SHUFFLE(v, 1, 2, 0, 3) - FDTESS_SHUFFLE(u, 1, 2, 0, 3) * v;
+        const V4 c = FDTESS_SHUFFLE(c_zxy, 1, 2, 0, 3);
+        cross[k] = c;
+        p += p1;
+        p1 += p2;
+        p2 += p3;
+        u += u1;
+        u1 += u2;
+        v += v1;
+        v1 += v2;
+        v2 += v3;
+      }
+      finish_normals(cross, m, normals + first);
+    }
+    if (next != nullptr) {
+      save(next->du[0], u);
+      save(next->du[1], u1);
+      save(next->du[2], u2);
+      save(next->dv[0], v);
+      save(next->dv[1], v1);
+      save(next->dv[2], v2);
+      save(next->dv[3], v3);
+    }
   }
-  save(d.position[0], p);
-  save(d.position[1], p1);
-  save(d.position[2], p2);
+  if (next != nullptr) {
+    save(next->position[0], p);
+    save(next->position[1], p1);
+    save(next->position[2], p2);
+    save(next->position[3], p3);
+  }
 }
 
 namespace {
@@ -200,7 +272,7 @@ void step_rows(RowStarts& rows, bool tangents) {
     add_lanes(a.position, b.position, 4);
     if (!tangents) continue;
     add_lanes(a.du, b.du, 3);
-    add_lanes(a.dv, b.dv, 4);
+    if (k < 2) add_lanes(a.dv, b.dv, 4);  // d[3].dv is zero: the slopes in v are quadratic
   }
 }
 

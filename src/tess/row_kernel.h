@@ -43,20 +43,24 @@ struct RowStarts {
 void start_patch_rows(const Vec3r* grid, int size, bool tangents, RowStarts& rows);
 
 // Moves `rows` to the next row: d[0] += d[1], d[1] += d[2], d[2] += d[3], member by member
-// (only the positions when `tangents` is false).
+// (only the positions when `tangents` is false). d[3].dv must be zero, as start_patch_rows
+// leaves it (a bicubic's slope in v is quadratic in v), and is not added.
 void step_rows(RowStarts& rows, bool tangents);
 
 // fd_row writes each position and normal as one 32-byte store whose last 8 bytes fall on the
 // next element, so its outputs need this many Vec3r of room after the last sample.
 inline constexpr int kRowKernelSlack = 1;
 
-// Writes `count` samples starting at the current one into positions[0..count) and, when
-// `normals` is not null, their unit normals (zero where du x dv is zero) into normals[0..count),
-// and leaves `d` at the sample after the last. Without normals the tangents are not stepped.
-// positions and normals need count + kRowKernelSlack elements.
-void fd_row(RowDifferences& d, int count, Vec3r* positions, Vec3r* normals);
+// Writes `count` samples, from the one `skip` steps after `d`'s current sample, into
+// positions[0..count) and, when `normals` is not null, their unit normals (zero where du x dv
+// is zero) into normals[0..count); when `next` is not null (it may be `d` itself), leaves there
+// the differences at the sample after the last. Without normals the tangents are not stepped
+// (nor written to `next`). positions and normals need count + kRowKernelSlack elements.
+void fd_row(const RowDifferences& d, int skip, int count, Vec3r* positions, Vec3r* normals,
+            RowDifferences* next = nullptr);
 
-// The same samples by the plain scalar loop, with no slack needed.
+// The same samples by the plain scalar loop, from `d`'s current one, leaving `d` after the
+// last; no slack needed.
 void fd_row_reference(RowDifferences& d, int count, Vec3r* positions, Vec3r* normals);
 
 }  // namespace fdtess

@@ -21,22 +21,34 @@ namespace {
 // tessellator's memory does not grow with the row length 2^depth + 1.
 constexpr int kSpanCapacity = 256;
 
+// A span's samples until they go to the sink: kept by the worker, so that starting a face
+// does not clear 12 KiB.
+struct SpanArrays {
+  Vec3r positions[kSpanCapacity + kRowKernelSlack];
+  Vec3r normals[kSpanCapacity + kRowKernelSlack];
+  Vec2r uvs[kSpanCapacity];
+  RowDifferences rest;  // where a run that fills the span goes on from
+};
+
 // Collects the emitter's samples into fixed-size spans for the sink. `kTextured`: the run has
 // texture coordinates (and so seams to take positions across); a template parameter, so that
 // the plain run's per-sample path stays as small as it was and inlines.
 template <bool kTextured>
 class SpanBuffer {
  public:
-  SpanBuffer(SampleSink& sink, bool normals, UvRows* uvs, SeamPositions* borrowed)
-      : sink_(sink), normals_(normals), uvs_(uvs), borrowed_(borrowed) {}
+  SpanBuffer(SampleSink& sink, bool normals, UvRows* uvs, SeamPositions* borrowed, SpanArrays& arrays)
+      : sink_(sink), normals_(normals), uvs_(uvs), borrowed_(borrowed), positions_(arrays.positions),
+        normals_buf_(arrays.normals), uvs_buf_(arrays.uvs), rest_(&arrays.rest) {}
 
   void begin(std::uint32_t face) { face_ = face; }
   void sample(int i, int j, const Vec3r& p, const Vec3r& du, const Vec3r& dv) {
     push(i, j, p, normals_ ? normalized(cross(du, dv)) : Vec3r{});
   }
   void point(int i, int j, const LimitSample& s) { push(i, j, s.position, s.normal); }
-  // Samples i .. i+count-1 of row j, forward-differenced straight into the span's arrays.
-  void run(int i, int j, RowDifferences& d, int count) {
+  // Samples i .. i+count-1 of row j, forward-differenced straight into the span's arrays
+  // from d's sample `skip` on.
+  void run(int i, int j, const RowDifferences& start, int skip, int count) {
+    const RowDifferences* d = &start;
     while (count > 0) {
       if (count_ == kSpanCapacity) flush();
       if (count_ == 0) {
@@ -44,7 +56,10 @@ class SpanBuffer {
         row_ = j;
       }
       const int m = std::min(count, kSpanCapacity - count_);
-      fd_row(d, m, positions_ + count_, normals_ ? normals_buf_ + count_ : nullptr);
+      fd_row(*d, skip, m, positions_ + count_, normals_ ? normals_buf_ + count_ : nullptr,
+             m < count ? rest_ : nullptr);
+      d = rest_;
+      skip = 0;
       if constexpr (kTextured) {
         for (int k = 0; k < m; ++k) {
           borrowed_->apply(i + k, j, positions_[count_ + k]);
@@ -86,9 +101,10 @@ class SpanBuffer {
   SeamPositions* borrowed_;
   std::uint32_t face_ = 0;
   int row_ = 0, first_ = 0, count_ = 0;
-  Vec3r positions_[kSpanCapacity + kRowKernelSlack];
-  Vec3r normals_buf_[kSpanCapacity + kRowKernelSlack];
-  Vec2r uvs_buf_[kTextured ? kSpanCapacity : 1];
+  Vec3r* positions_;
+  Vec3r* normals_buf_;
+  Vec2r* uvs_buf_;
+  RowDifferences* rest_;
 };
 
 // "line 12" (or "mesh 0 primitive 1") for face f of the control mesh, else "face f".
@@ -186,6 +202,7 @@ struct TessellationWorker::State {
   FacePlan plan;
   ControlGrid fast_grid;
   FaceEmitter<double> emitter;
+  SpanArrays spans;
   bool normals;
   std::size_t planned_face = SIZE_MAX;
 };
@@ -235,11 +252,11 @@ void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin
     st.borrowed->begin(tess_.seams_.of(id));
   }
   if (st.uvs) {
-    SpanBuffer<true> buffer(sink, st.normals, st.uvs.get(), st.borrowed.get());
+    SpanBuffer<true> buffer(sink, st.normals, st.uvs.get(), st.borrowed.get(), st.spans);
     buffer.begin(id);
     st.emitter.emit(st.plan, buffer, row_begin, row_end);
   } else {
-    SpanBuffer<false> buffer(sink, st.normals, nullptr, nullptr);
+    SpanBuffer<false> buffer(sink, st.normals, nullptr, nullptr, st.spans);
     buffer.begin(id);
     st.emitter.emit(st.plan, buffer, row_begin, row_end);
   }
