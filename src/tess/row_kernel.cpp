@@ -152,6 +152,7 @@ void fd_row(const RowDifferences& d, int skip, int count, Vec3r* positions, Vec3
     V4 cross[kNormalBlock + 3];  // not Lane4, whose initialisers would clear it on every call
     for (int first = 0; first < count; first += kNormalBlock) {
       const int m = std::min(count - first, kNormalBlock);
+#pragma GCC unroll 4
       for (int k = 0; k < m; ++k) {
         store(positions + first + k, p);
         // cross(u, v) as (z, x, y) from one shuffle of each, then put in order: the same
