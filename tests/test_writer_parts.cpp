@@ -320,10 +320,15 @@ TEST(PlyFaces, ARowLongerThanTheBufferIsWrittenWhole) {
         face({a, b, c, d});
       }
     });
-    RecordingStream out(expected.size());
-    EXPECT_THROW(write_ply_faces(numbering, triangles, out, nullptr), RecordingStream::Full);
-    EXPECT_TRUE(out.bytes == expected);
-    EXPECT_GT(out.extends, kRows) << "a row in one piece";
+    for (const int threads : {1, 2}) {
+      SCOPED_TRACE(std::to_string(threads) + " threads");
+      RecordingStream out(expected.size());
+      EXPECT_THROW(write_ply_faces(numbering, triangles, out, nullptr, threads), RecordingStream::Full);
+      EXPECT_TRUE(out.bytes == expected);
+      if (threads == 1) {
+        EXPECT_GT(out.extends, kRows) << "a row in one piece";
+      }
+    }
   }
 }
 

@@ -48,24 +48,37 @@ void Base64Stream::emit(int n) {
   held_ = 0;
 }
 
-void write_vertex_records(ByteStream& out, std::span<const FloatVertex> run, bool uvs) {
-  // Captured by value, and one loop per record layout: the byte stores may alias anything read
-  // through a reference, and a layout tested per vertex keeps the stores apart (either costs
-  // about twice the instructions per vertex).
+void encode_vertex_records(std::span<const FloatVertex> run, bool uvs, unsigned char* p) {
+  // One loop per record layout: a layout tested per vertex keeps the stores apart (about twice
+  // the instructions per vertex).
   if (uvs) {
-    extend_in_pieces(out, run.size(), kVertexUvBytes, [run](unsigned char* p, std::size_t begin, std::size_t end) {
-      for (std::size_t k = begin; k < end; ++k, p += kVertexUvBytes) store_vertex_le(p, run[k], true);
-    });
+    for (const FloatVertex& v : run) {
+      store_vertex_le(p, v, true);
+      p += kVertexUvBytes;
+    }
   } else {
-    extend_in_pieces(out, run.size(), kVertexBytes, [run](unsigned char* p, std::size_t begin, std::size_t end) {
-      for (std::size_t k = begin; k < end; ++k, p += kVertexBytes) store_vertex_le(p, run[k], false);
-    });
+    for (const FloatVertex& v : run) {
+      store_vertex_le(p, v, false);
+      p += kVertexBytes;
+    }
   }
+}
+
+void write_vertex_records(ByteStream& out, std::span<const FloatVertex> run, bool uvs) {
+  // Captured by value: the byte stores may alias anything read through a reference.
+  extend_in_pieces(out, run.size(), vertex_bytes(uvs), [run, uvs](unsigned char* p, std::size_t begin, std::size_t end) {
+    encode_vertex_records(run.subspan(begin, end - begin), uvs, p);
+  });
 }
 
 void BinaryVertexWriter::vertices(std::span<const FloatVertex> run) {
   bounds.add(run);
   if (out_) write_vertex_records(*out_, run, uvs_);
+}
+
+void BinaryVertexWriter::records(std::span<const FloatVertex> run, std::span<const unsigned char> bytes) {
+  bounds.add(run);
+  out_->write(bytes.data(), bytes.size());
 }
 
 namespace {
@@ -87,36 +100,27 @@ unsigned char* put_triangle_row(unsigned char* p, const std::uint64_t* below, co
   return p;
 }
 
-unsigned char* put_triangle_row(unsigned char* p, int index_bytes, const std::uint64_t* below,
-                                const std::uint64_t* above, int n) {
-  return index_bytes == 2 ? put_triangle_row<std::uint16_t>(p, below, above, n)
-                          : put_triangle_row<std::uint32_t>(p, below, above, n);
-}
-
-// Bytes of one quad, and of one row of quads, as triangles.
-std::size_t quad_bytes(int index_bytes) { return std::size_t{6} * static_cast<std::size_t>(index_bytes); }
-std::size_t row_bytes(int n, int index_bytes) { return static_cast<std::size_t>(n) * quad_bytes(index_bytes); }
-
-// The index pass on one thread, a row at a time straight into the stream (a row longer than
-// the output's buffer, not at the supported depths, in pieces).
-void write_indices_serially(const LatticeNumbering& numbering, int index_bytes, ByteStream& out,
-                            const std::function<bool()>& cancelled) {
+// The pass on one thread, a row at a time straight into the stream (a row longer than the
+// output's buffer, not at the supported depths, in pieces).
+void write_quad_rows_serially(const LatticeNumbering& numbering, std::size_t quad_bytes,
+                              const QuadRowEncoder& encode_row, ByteStream& out,
+                              const std::function<bool()>& cancelled) {
   const int n = numbering.size();
   std::vector<std::uint64_t> below(n + 1), above(n + 1);
   const FaceRange range = numbering.range();
   for (std::uint32_t f = range.first; f < range.last; ++f) {
     check_cancelled(cancelled);
     for_each_index_row(numbering, f, 0, n, below, above, [&](const std::uint64_t* lo, const std::uint64_t* hi) {
-      extend_in_pieces(out, static_cast<std::size_t>(n), quad_bytes(index_bytes),
-                       [lo, hi, index_bytes](unsigned char* p, std::size_t begin, std::size_t end) {
-                         put_triangle_row(p, index_bytes, lo + begin, hi + begin, static_cast<int>(end - begin));
+      extend_in_pieces(out, static_cast<std::size_t>(n), quad_bytes,
+                       [lo, hi, &encode_row](unsigned char* p, std::size_t begin, std::size_t end) {
+                         encode_row(p, lo + begin, hi + begin, static_cast<int>(end - begin));
                        });
     });
   }
 }
 
-// A block of the index pass: rows of consecutive faces, encoded on a worker thread.
-struct IndexBlock {
+// A block of the pass: rows of consecutive faces, encoded on a worker thread.
+struct QuadBlock {
   struct Rows {
     std::uint32_t face;
     int begin, end;
@@ -127,18 +131,21 @@ struct IndexBlock {
   int faces_begun = 0;
 };
 
-// The index pass on `threads` threads: blocks of about kBlockQuads quads are encoded in
-// parallel and written in order, so the bytes are those of the serial pass.
-void write_indices_in_parallel(const LatticeNumbering& numbering, int index_bytes, ByteStream& out,
-                               const std::function<bool()>& cancelled, int threads) {
-  constexpr std::size_t kBlockQuads = std::size_t{1} << 16;
+// The pass on `threads` threads: blocks of about kBlockQuads quads are encoded in parallel and
+// written in order, so the bytes are those of the serial pass. Blocks of at most about 400 KiB
+// stay in a core's cache until written, and are large enough to be written without a copy
+// (OutputFile::kDirectBytes).
+void write_quad_rows_in_parallel(const LatticeNumbering& numbering, std::size_t quad_bytes,
+                                 const QuadRowEncoder& encode_row, ByteStream& out,
+                                 const std::function<bool()>& cancelled, int threads) {
+  constexpr std::size_t kBlockQuads = std::size_t{1} << 14;
   const int n = numbering.size();
   const std::size_t rows_per_block = std::max<std::size_t>(1, kBlockQuads / static_cast<std::size_t>(n));
   std::uint32_t face = numbering.range().first;
   int row = 0;
-  ordered_pipeline<IndexBlock>(
+  ordered_pipeline<QuadBlock>(
       threads,
-      [&](IndexBlock& block) {
+      [&](QuadBlock& block) {
         block.rows.clear();
         block.faces_begun = 0;
         std::size_t rows = 0;
@@ -160,20 +167,18 @@ void write_indices_in_parallel(const LatticeNumbering& numbering, int index_byte
         }
         return !block.rows.empty() || block.faces_begun > 0;
       },
-      [&](IndexBlock& block) {
+      [&](QuadBlock& block) {
         block.below.resize(static_cast<std::size_t>(n) + 1);
         block.above.resize(static_cast<std::size_t>(n) + 1);
         std::size_t rows = 0;
-        for (const IndexBlock::Rows& r : block.rows) rows += static_cast<std::size_t>(r.end - r.begin);
-        block.bytes.resize(rows * row_bytes(n, index_bytes));
+        for (const QuadBlock::Rows& r : block.rows) rows += static_cast<std::size_t>(r.end - r.begin);
+        block.bytes.resize(rows * static_cast<std::size_t>(n) * quad_bytes);
         unsigned char* p = block.bytes.data();
-        for (const IndexBlock::Rows& r : block.rows)
+        for (const QuadBlock::Rows& r : block.rows)
           for_each_index_row(numbering, r.face, r.begin, r.end, block.below, block.above,
-                             [&](const std::uint64_t* lo, const std::uint64_t* hi) {
-                               p = put_triangle_row(p, index_bytes, lo, hi, n);
-                             });
+                             [&](const std::uint64_t* lo, const std::uint64_t* hi) { p = encode_row(p, lo, hi, n); });
       },
-      [&](IndexBlock& block) {
+      [&](QuadBlock& block) {
         for (int f = 0; f < block.faces_begun; ++f) check_cancelled(cancelled);
         out.write(block.bytes.data(), block.bytes.size());
       });
@@ -181,12 +186,21 @@ void write_indices_in_parallel(const LatticeNumbering& numbering, int index_byte
 
 }  // namespace
 
+void write_quad_rows(const LatticeNumbering& numbering, std::size_t quad_bytes, const QuadRowEncoder& encode_row,
+                     ByteStream& out, const std::function<bool()>& cancelled, int threads) {
+  if (threads > 1)
+    write_quad_rows_in_parallel(numbering, quad_bytes, encode_row, out, cancelled, threads);
+  else
+    write_quad_rows_serially(numbering, quad_bytes, encode_row, out, cancelled);
+}
+
 void write_triangle_indices(const LatticeNumbering& numbering, int index_bytes, ByteStream& out,
                             const std::function<bool()>& cancelled, int threads) {
-  if (threads > 1)
-    write_indices_in_parallel(numbering, index_bytes, out, cancelled, threads);
+  const std::size_t quad_bytes = std::size_t{6} * static_cast<std::size_t>(index_bytes);
+  if (index_bytes == 2)
+    write_quad_rows(numbering, quad_bytes, put_triangle_row<std::uint16_t>, out, cancelled, threads);
   else
-    write_indices_serially(numbering, index_bytes, out, cancelled);
+    write_quad_rows(numbering, quad_bytes, put_triangle_row<std::uint32_t>, out, cancelled, threads);
 }
 
 }  // namespace fdtess

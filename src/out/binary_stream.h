@@ -67,8 +67,10 @@ class Base64Stream final : public ByteStream {
   std::vector<unsigned char> extended_;  // the bytes of the last extend(), not yet encoded
 };
 
-// A run of vertices as vertex_bytes(uvs) little-endian records each (store_vertex_le), encoded
-// in place.
+// A run of vertices as vertex_bytes(uvs) little-endian records each (store_vertex_le), at out.
+void encode_vertex_records(std::span<const FloatVertex> run, bool uvs, unsigned char* out);
+
+// The same records written to `out`, encoded in place.
 void write_vertex_records(ByteStream& out, std::span<const FloatVertex> run, bool uvs);
 
 // The vertex pass into a stream (or nowhere: a bounds pass), as 24-byte records, 32 with
@@ -78,12 +80,28 @@ class BinaryVertexWriter final : public VertexWriter {
   BinaryVertexWriter(ByteStream* out, bool uvs) : out_(out), uvs_(uvs) {}
   void vertices(std::span<const FloatVertex> run) override;
   UvOrigin uv_origin() const override { return UvOrigin::kTop; }
+  std::size_t record_bytes() const override { return out_ ? vertex_bytes(uvs_) : 0; }
+  void encode_records(std::span<const FloatVertex> run, unsigned char* out) const override {
+    encode_vertex_records(run, uvs_, out);
+  }
+  void records(std::span<const FloatVertex> run, std::span<const unsigned char> bytes) override;
   Bounds bounds;
 
  private:
   ByteStream* out_;  // null: bounds only
   bool uvs_;
 };
+
+// Encodes the `n` lattice quads between index rows below[0..n] and above[0..n] at p, a fixed
+// number of bytes each; returns the end. Called on any thread.
+using QuadRowEncoder = std::function<unsigned char*(unsigned char* p, const std::uint64_t* below,
+                                                    const std::uint64_t* above, int n)>;
+
+// The lattice quads of the numbering's range, a row at a time as encode_row puts them,
+// quad_bytes each: the index passes of every binary format. With threads > 1, blocks of rows
+// are encoded in parallel and written in order: the same bytes.
+void write_quad_rows(const LatticeNumbering& numbering, std::size_t quad_bytes, const QuadRowEncoder& encode_row,
+                     ByteStream& out, const std::function<bool()>& cancelled, int threads);
 
 // The index pass: the two counter-clockwise triangles (a, b, c), (a, c, d) of every lattice
 // quad, as little-endian indices of `index_bytes` (2 or 4) each. With threads > 1, blocks are

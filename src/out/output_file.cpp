@@ -106,13 +106,14 @@ void OutputFile::fail(const char* what, int error) const {
 
 void OutputFile::write(const void* data, std::size_t bytes) {
   const char* p = static_cast<const char*>(data);
-  if (used_ + bytes > kBufferBytes) {
+  // A block this large goes out as it is, after what is buffered: copying it into the buffer
+  // would only add a pass over its bytes (on the thread that writes, in the parallel passes).
+  if (bytes >= kDirectBytes) {
     flush();
-    if (bytes >= kBufferBytes) {
-      write_all(p, bytes);
-      return;
-    }
+    write_all(p, bytes);
+    return;
   }
+  if (used_ + bytes > kBufferBytes) flush();
   std::memcpy(buffer_.get() + used_, p, bytes);
   used_ += bytes;
 }

@@ -35,6 +35,8 @@ class OutputFile {
  public:
   // Buffer size: large enough that write(2) calls cost nothing next to evaluation.
   static constexpr std::size_t kBufferBytes = std::size_t{1} << 20;
+  // write() hands blocks of at least this many bytes to write(2) without copying them.
+  static constexpr std::size_t kDirectBytes = std::size_t{1} << 16;
 
   // Opens `path` ("-" for standard output). Throws OutputError when it cannot be opened: a
   // directory, a missing directory, no permission, a new file in /dev.

@@ -20,6 +20,13 @@ class PlyVertexWriter : public VertexWriter {
  public:
   PlyVertexWriter(ByteStream& out, bool uvs) : out_(out), uvs_(uvs) {}
   void vertices(std::span<const FloatVertex> run) override { write_vertex_records(out_, run, uvs_); }
+  std::size_t record_bytes() const override { return vertex_bytes(uvs_); }
+  void encode_records(std::span<const FloatVertex> run, unsigned char* out) const override {
+    encode_vertex_records(run, uvs_, out);
+  }
+  void records(std::span<const FloatVertex>, std::span<const unsigned char> bytes) override {
+    out_.write(bytes.data(), bytes.size());
+  }
 
  private:
   ByteStream& out_;
@@ -48,32 +55,24 @@ std::string ply_header(std::uint64_t vertices, std::uint64_t faces, bool uvs) {
 
 }  // namespace
 
-// A row of lattice quads at a time, encoded in place.
 void write_ply_faces(const LatticeNumbering& numbering, bool triangles, ByteStream& out,
-                     const std::function<bool()>& cancelled) {
-  const int n = numbering.size();
-  const std::size_t quad_bytes = triangles ? 2 * (1 + 3 * 4) : 1 + 4 * 4;
-  std::vector<std::uint64_t> below(n + 1), above(n + 1);
-  const FaceRange range = numbering.range();
-  for (std::uint32_t f = range.first; f < range.last; ++f) {
-    check_cancelled(cancelled);
-    for_each_index_row(numbering, f, 0, n, below, above, [&](const std::uint64_t* lo, const std::uint64_t* hi) {
-      // A row longer than the output's buffer (not at the supported depths) goes in pieces.
-      // Captured by value, so that the byte stores, which may alias, do not reload them.
-      const auto put_quads = [lo, hi, triangles](unsigned char* p, std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i) {
-          const std::uint64_t a = lo[i], b = lo[i + 1], c = hi[i + 1], d = hi[i];
-          if (triangles) {
-            p = put_face(p, {a, b, c});
-            p = put_face(p, {a, c, d});
-          } else {
-            p = put_face(p, {a, b, c, d});
-          }
-        }
-      };
-      extend_in_pieces(out, static_cast<std::size_t>(n), quad_bytes, put_quads);
-    });
-  }
+                     const std::function<bool()>& cancelled, int threads) {
+  // One loop per face layout: tested per quad, the choice keeps the stores apart.
+  const auto put_quads = [](unsigned char* p, const std::uint64_t* lo, const std::uint64_t* hi, int n) {
+    for (int i = 0; i < n; ++i) p = put_face(p, {lo[i], lo[i + 1], hi[i + 1], hi[i]});
+    return p;
+  };
+  const auto put_triangles = [](unsigned char* p, const std::uint64_t* lo, const std::uint64_t* hi, int n) {
+    for (int i = 0; i < n; ++i) {
+      p = put_face(p, {lo[i], lo[i + 1], hi[i + 1]});
+      p = put_face(p, {lo[i], hi[i + 1], hi[i]});
+    }
+    return p;
+  };
+  if (triangles)
+    write_quad_rows(numbering, 2 * (1 + 3 * 4), put_triangles, out, cancelled, threads);
+  else
+    write_quad_rows(numbering, 1 + 4 * 4, put_quads, out, cancelled, threads);
 }
 
 WriteResult write_ply(const Tessellator& tessellator, const WriteOptions& options) {
@@ -89,7 +88,7 @@ WriteResult write_ply(const Tessellator& tessellator, const WriteOptions& option
   PlyVertexWriter vertices(stream, uvs);
   WorkMeter meter(options, vertex_pass_faces(numbering) + numbering.range().size());
   run_vertex_pass(tessellator, numbering, vertices, meter.options().cancelled);
-  write_ply_faces(numbering, options.triangles, stream, meter.options().cancelled);
+  write_ply_faces(numbering, options.triangles, stream, meter.options().cancelled, tessellator.threads());
   meter.finish();
   out.commit();
   WriteResult result;

@@ -16,8 +16,9 @@ class LatticeNumbering;
 WriteResult write_ply(const Tessellator& tessellator, const WriteOptions& options);
 
 // The face list of the numbering's range, as write_ply writes it after the vertices: a quad per
-// lattice quad, or with `triangles` its two triangles (a, b, c), (a, c, d).
+// lattice quad, or with `triangles` its two triangles (a, b, c), (a, c, d); on `threads`
+// threads, the same bytes for every count.
 void write_ply_faces(const LatticeNumbering& numbering, bool triangles, ByteStream& out,
-                     const std::function<bool()>& cancelled);
+                     const std::function<bool()>& cancelled, int threads = 1);
 
 }  // namespace fdtess

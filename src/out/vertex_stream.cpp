@@ -59,11 +59,15 @@ class SelectingSink : public SampleSink {
     run_.append(s, import_ ? LatticeNumbering::elements_in_row(import_, n, s.row) : numbering_.owned_in_row(s.face, s.row),
                 n, out_.uv_origin());
   }
-  // Vertices selected elsewhere (OwnedSamples), after those held.
-  void pass_on(std::span<const FloatVertex> run) {
+  // Vertices selected elsewhere (OwnedSamples), after those held, with their records when
+  // the writer has records encoded on the workers.
+  void pass_on(std::span<const FloatVertex> run, std::span<const unsigned char> records) {
     flush();
     if (run.empty()) return;
-    out_.vertices(run);
+    if (out_.record_bytes() > 0)
+      out_.records(run, records);
+    else
+      out_.vertices(run);
     written_ += run.size();
   }
   void flush() {
@@ -90,8 +94,9 @@ class SelectingSink : public SampleSink {
 class OwnedSamples : public ChunkSink {
  public:
   // `capacity`: at least the samples of a chunk.
-  OwnedSamples(const LatticeNumbering& numbering, std::size_t capacity, UvOrigin origin)
-      : numbering_(numbering), origin_(origin), run_(capacity) {}
+  OwnedSamples(const LatticeNumbering& numbering, std::size_t capacity, const VertexWriter& writer)
+      : numbering_(numbering), writer_(writer), origin_(writer.uv_origin()), run_(capacity),
+        records_(capacity * writer.record_bytes()) {}
   void clear() override {
     run_.clear();
     faces_begun = 0;
@@ -103,31 +108,42 @@ class OwnedSamples : public ChunkSink {
   }
   void samples(const SampleSpan& s) override {
     if (run_.room() < static_cast<std::size_t>(s.count)) throw std::logic_error("chunk past its sample budget");
+    const std::size_t before = run_.vertices().size();
     run_.append(s, numbering_.owned_in_row(s.face, s.row), numbering_.size(), origin_);
+    const std::size_t bytes = writer_.record_bytes();
+    if (bytes > 0) writer_.encode_records(run_.vertices().subspan(before), records_.data() + before * bytes);
   }
   std::span<const FloatVertex> vertices() const { return run_.vertices(); }
+  std::span<const unsigned char> records() const {
+    return {records_.data(), run_.vertices().size() * writer_.record_bytes()};
+  }
 
   int faces_begun = 0;
 
  private:
   const LatticeNumbering& numbering_;
+  const VertexWriter& writer_;
   UvOrigin origin_;
   VertexRun run_;
+  std::vector<unsigned char> records_;
 };
 
 void run_range_in_parallel(const Tessellator& tessellator, const LatticeNumbering& numbering,
-                           SelectingSink& sink, UvOrigin origin,
+                           SelectingSink& sink, const VertexWriter& writer,
                            const std::function<bool()>& cancelled) {
   ParallelOptions options;
   options.threads = tessellator.threads();
+  // Chunks whose vertices and records (about 0.9 MiB) stay in a core's cache until written:
+  // with larger ones two workers wait on memory.
+  options.samples_per_chunk = std::size_t{1} << 14;
   const std::size_t capacity = options.samples_per_chunk + numbering.size() + 1;
   run_parallel_chunks(
       tessellator, options, numbering.range().first, numbering.range().last,
-      [&] { return std::make_unique<OwnedSamples>(numbering, capacity, origin); },
+      [&] { return std::make_unique<OwnedSamples>(numbering, capacity, writer); },
       [&](ChunkSink& chunk) {
         const auto& owned = static_cast<const OwnedSamples&>(chunk);
         for (int f = 0; f < owned.faces_begun; ++f) check_cancelled(cancelled);
-        sink.pass_on(owned.vertices());
+        sink.pass_on(owned.vertices(), owned.records());
       });
 }
 
@@ -261,7 +277,7 @@ std::uint64_t run_vertex_pass(const Tessellator& tessellator, const LatticeNumbe
   }
   sink.select(0);
   if (tessellator.threads() > 1)
-    run_range_in_parallel(tessellator, numbering, sink, out.uv_origin(), cancelled);
+    run_range_in_parallel(tessellator, numbering, sink, out, cancelled);
   else
     tessellator.run(sink, numbering.range().first, numbering.range().last);
   sink.flush();

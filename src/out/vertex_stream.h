@@ -66,6 +66,13 @@ class VertexWriter {
   virtual void vertices(std::span<const FloatVertex> run) = 0;
   // How FloatVertex::uv is to be given to this writer.
   virtual UvOrigin uv_origin() const { return UvOrigin::kBottom; }
+  // A writer that stores each vertex as a record of a fixed size can have the workers of a
+  // parallel vertex pass encode them, so that its in-order part only writes bytes:
+  // record_bytes() is that size (0, the default: vertices() gets every run), encode_records()
+  // is then called on any thread, and records() gets, in order, each run with its records.
+  virtual std::size_t record_bytes() const { return 0; }
+  virtual void encode_records(std::span<const FloatVertex>, unsigned char*) const {}
+  virtual void records(std::span<const FloatVertex> run, std::span<const unsigned char>) { vertices(run); }
 };
 
 // Exact bounds of float32 positions, as glTF's accessor min/max must be, and of the texture
