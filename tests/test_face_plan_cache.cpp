@@ -138,6 +138,23 @@ TEST(FacePlanCache, CreasesAndBoundariesAreLeftToThePlanner) {
   }
 }
 
+TEST(FacePlanCache, ACacheOfNoCapacityRefusesEveryFace) {
+  const QuadMesh quads = make_quad_mesh(load_mesh("data/tri_ngon.obj"), BoundaryMode::kEdgeAndCorner);
+  NeighbourhoodGatherer gatherer(quads);
+  FacePlanner planner(BoundaryMode::kEdgeAndCorner, CreaseMethod::kUniform, kMaxValence);
+  FacePlanCache cache(0);
+  LocalMesh neighbourhood;
+  FacePlan plan;
+  const std::vector<std::uint32_t> faces = irregular_faces(quads);
+  ASSERT_FALSE(faces.empty());
+  for (const std::uint32_t f : faces) {
+    const int q = gatherer.gather(FaceIndex(f), neighbourhood);
+    EXPECT_FALSE(cache.plan(neighbourhood, q, 3, planner, plan)) << "face " << f;
+  }
+  EXPECT_EQ(cache.tables(), 0u);
+  EXPECT_EQ(cache.bytes(), 0u);
+}
+
 // Plans every irregular face of `mesh` at `depth` in the given order, through one cache.
 std::vector<FacePlan> tabulated_plans(const QuadMesh& quads, const std::vector<std::uint32_t>& order, int depth,
                                       FacePlanCache& cache) {

@@ -22,6 +22,9 @@ constexpr std::uint64_t kBytesPerUvCorner = 80;
 // A glTF file is held whole, then parsed into buffers of about its size, while the soup is
 // built from them.
 constexpr std::uint64_t kWholeFileCopies = 3;
+// The plan tables of faces at extraordinary vertices, at most 1 MiB per tessellator
+// (FacePlanCache::kDefaultCapacityBytes), and a second tessellator's with texture coordinates.
+constexpr std::uint64_t kPlanTableBytes = std::uint64_t{1} << 20;
 // Each extra tessellation thread keeps a bounded number of recorded chunks in flight (measured:
 // 13 MiB more at -j 2 than -j 1 from depth 8 on, the same at depth 10).
 constexpr std::uint64_t kBytesPerExtraThread = std::uint64_t{16} << 20;
@@ -43,6 +46,7 @@ std::uint64_t predicted_peak_bytes(const MemoryEstimateInput& in) {
   std::uint64_t bytes = kProcessBytes + kBytesPerCorner * in.corners + kBytesPerVertex * in.vertices;
   if (in.refined) bytes += kBytesPerRefinedCorner * in.corners;
   if (in.uvs) bytes += kBytesPerUvCorner * in.corners;
+  bytes += kPlanTableBytes * (in.uvs ? 2 : 1);
   bytes += kWholeFileCopies * in.whole_file_bytes;
   bytes += kBytesPerExtraThread * static_cast<std::uint64_t>(std::max(in.threads, 1) - 1);
   return bytes;

@@ -296,7 +296,7 @@ void FacePlanCache::insert(const Key& key, const std::shared_ptr<const LinearFac
 }
 
 bool FacePlanCache::plan(const LocalMesh& neighbourhood, int quad, int depth, FacePlanner& planner, FacePlan& out) {
-  if (!tabulable(neighbourhood)) return false;
+  if (capacity_ == 0 || !tabulable(neighbourhood)) return false;  // capacity 0: tables off
   thread_local Key key;
   make_key(neighbourhood, quad, depth, key);
   std::shared_ptr<const LinearFacePlan> table;

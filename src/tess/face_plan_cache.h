@@ -75,7 +75,8 @@ class FacePlanCache {
 
   // Plans face `quad` of `neighbourhood` (linked or not) at `depth` into `out` through a shared table, built
   // with `planner` (the calling thread's) when it is missing. Returns false, leaving `out`
-  // alone, when the neighbourhood is not one a table can serve: then plan with the planner.
+  // alone, when the neighbourhood is not one a table can serve or the capacity is 0 (tables
+  // off): then plan with the planner.
   bool plan(const LocalMesh& neighbourhood, int quad, int depth, FacePlanner& planner, FacePlan& out);
 
   // Tables held, the bytes they take, and the most they may take (for tests and benchmarks).

@@ -235,8 +235,7 @@ void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin
       st.plan.patches.assign(1, PlacedPatch{0, 0, st.plan.size, st.fast_grid});
     } else {
       const int quad = st.gatherer.gather(face, st.neighbourhood, false);
-      const bool tabulated = tess_.options_.plan_cache_bytes > 0 &&
-                             tess_.plan_cache_->plan(st.neighbourhood, quad, tess_.face_depth_, st.planner, st.plan);
+      const bool tabulated = tess_.plan_cache_->plan(st.neighbourhood, quad, tess_.face_depth_, st.planner, st.plan);
       if (!tabulated) {
         st.neighbourhood.link();
         if (!st.planner.plan(st.neighbourhood, quad, tess_.face_depth_, st.plan))
