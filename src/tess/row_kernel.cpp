@@ -139,6 +139,9 @@ void fd_row(const RowDifferences& d, int skip, int count, Vec3r* positions, Vec3
     load(v1, d.dv[1]);
     load(v2, d.dv[2]);
     load(v3, d.dv[3]);
+    // The step written out here and in the loop below: folded into one helper on a struct of
+    // registers, GCC 12 keeps less in registers (mixed mesh at depth 6: 59.9 -> 65.2
+    // instructions per sample).
     for (int k = 0; k < skip; ++k) {
       p += p1;
       p1 += p2;
