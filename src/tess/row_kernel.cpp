@@ -196,29 +196,26 @@ namespace {
 
 // The maps from a B-spline segment's 4 control points to its forward-difference start values
 // with step h: value[k] = sum_b m[k][b] p[b] (f, Δf, Δ²f, Δ³f) and slope[k] = sum_b n[k][b] p[b]
-// (f', Δf', Δ²f'), i.e. cubic_start and derivative_start of bspline_coefficients
-// (forward_difference.h) as matrices.
+// (f', Δf', Δ²f'). Read off cubic_start and derivative_start of bspline_coefficients
+// (forward_difference.h), so the formulas live there alone: column b is the start values of
+// the segment whose control point b is 1 and the others 0.
 struct DifferenceMaps {
   double m[4][4];
   double n[3][4];
 };
 
 DifferenceMaps difference_maps(double h) {
-  // Power-basis coefficients c_i = sum_b basis[i][b] p[b].
-  constexpr double basis[4][4] = {{1.0 / 6, 4.0 / 6, 1.0 / 6, 0},
-                                  {-0.5, 0, 0.5, 0},
-                                  {0.5, -1, 0.5, 0},
-                                  {-1.0 / 6, 3.0 / 6, -3.0 / 6, 1.0 / 6}};
-  const double h2 = h * h, h3 = h2 * h;
-  // Start values as combinations of c0..c3.
-  const double value[4][4] = {{1, 0, 0, 0}, {0, h, h2, h3}, {0, 0, 2 * h2, 6 * h3}, {0, 0, 0, 6 * h3}};
-  const double slope[3][4] = {{0, 1, 0, 0}, {0, 0, 2 * h, 3 * h2}, {0, 0, 0, 6 * h2}};
   DifferenceMaps d{};
-  for (int b = 0; b < 4; ++b)
-    for (int i = 0; i < 4; ++i) {
-      for (int k = 0; k < 4; ++k) d.m[k][b] += value[k][i] * basis[i][b];
-      for (int k = 0; k < 3; ++k) d.n[k][b] += slope[k][i] * basis[i][b];
-    }
+  for (int b = 0; b < 4; ++b) {
+    Vec3r unit[4] = {};
+    unit[b] = {1, 0, 0};
+    const CubicCoefficients<double> c = bspline_coefficients(unit);
+    const CubicFd<double> value = cubic_start(c, h);
+    const QuadraticFd<double> slope = derivative_start(c, h);
+    const Vec3r values[4] = {value.f, value.d1, value.d2, value.d3}, slopes[3] = {slope.f, slope.d1, slope.d2};
+    for (int k = 0; k < 4; ++k) d.m[k][b] = values[k].x;
+    for (int k = 0; k < 3; ++k) d.n[k][b] = slopes[k].x;
+  }
   return d;
 }
 
