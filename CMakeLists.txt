@@ -29,6 +29,9 @@ find_package(draco REQUIRED)         # decoding KHR_draco_mesh_compression, enco
 find_package(nlohmann_json REQUIRED) # tinygltf's JSON back end, --json / --stats output
 find_package(CLI11 REQUIRED)         # the command line
 find_package(TBB REQUIRED)           # parallel tessellation pipeline
+if(NOT FDTESS_SANITIZE)
+  find_package(mimalloc REQUIRED)    # the program's allocator, with huge pages (cli/allocator.cpp)
+endif()
 
 configure_file(src/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/fdtess/version.h @ONLY)
 
@@ -53,6 +56,12 @@ endif()
 file(GLOB FDTESS_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 add_executable(fdtess ${FDTESS_CLI_SOURCES})
 target_link_libraries(fdtess PRIVATE fdtess_core CLI11::CLI11)
+# mimalloc replaces malloc and operator new in the program, with huge pages (cli/allocator.cpp).
+# The sanitizer build keeps its runtime's allocator, which checks every allocation.
+if(NOT FDTESS_SANITIZE)
+  target_link_libraries(fdtess PRIVATE mimalloc)
+  target_compile_definitions(fdtess PRIVATE FDTESS_MIMALLOC=1)
+endif()
 
 install(TARGETS fdtess RUNTIME DESTINATION bin)
 install(FILES man/fdtess.1 DESTINATION share/man/man1 OPTIONAL)

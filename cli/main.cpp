@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "allocator.h"
 #include "commands.h"
 #include "fdtess/version.h"
 #include "util/error.h"
@@ -23,6 +24,7 @@ int fail(fdtess::ExitCode code, std::string message) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  fdtess::cli::configure_allocator();
   using fdtess::ExitCode;
   CLI::App app{"Tessellates Catmull-Clark subdivision surfaces by forward differencing.", "fdtess"};
   app.set_version_flag("--version", std::string("fdtess ") + fdtess::kVersion);

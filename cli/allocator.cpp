@@ -1,0 +1,31 @@
+// Why the program links mimalloc and asks it for huge pages.
+//
+// The control mesh of a large input (the soup, CGAL's Surface_mesh, the quad mesh) is a few
+// dozen arrays of many megabytes, built once and then read at random by every worker; each
+// worker also fills and drains its output chunks over and over. On 4 KiB pages, building the
+// mesh costs a page fault per 4 KiB (about a third of the time to read and build a 200k-face
+// mesh, measured with perf) and every later read risks a TLB miss. With transparent huge pages
+// both costs fall, and `-j 2` gains the most (docs/PERFORMANCE.md has the numbers).
+//
+// glibc's malloc can do the same only through the glibc.malloc.hugetlb tunable, which is read
+// from the environment before main() runs. mimalloc takes the same request at run time: with
+// large OS pages on, it asks for its segments with madvise(MADV_HUGEPAGE), which the kernel's
+// default "madvise" setting honours. Where huge pages are off or unavailable the request is
+// refused and mimalloc goes on with ordinary pages. Linking the library is what replaces malloc
+// and operator new for the whole process (CMakeLists.txt links it to the program only, not to
+// the tests or benchmarks).
+#include "allocator.h"
+
+#if FDTESS_MIMALLOC
+#include <mimalloc.h>
+#endif
+
+namespace fdtess::cli {
+
+void configure_allocator() {
+#if FDTESS_MIMALLOC
+  mi_option_set_enabled(mi_option_large_os_pages, true);
+#endif
+}
+
+}  // namespace fdtess::cli
