@@ -82,7 +82,10 @@ void say(const TessellateOptions& options, const std::string& line) {
   if (options.verbose) std::cerr << "fdtess: " << line << "\n";
 }
 
-void say_plan(const TessellateOptions& options, const Tessellator& tessellator) {
+// The plan, and the seconds the two serial stages before the output took: building the control
+// mesh, and the tessellator's set-up (quad mesh, creases, numbering, face plans).
+void say_plan(const TessellateOptions& options, const Tessellator& tessellator,
+              const std::string& build_seconds, const std::string& setup_seconds) {
   if (!options.verbose) return;
   const Tessellator::PatchCounts patches = tessellator.patch_counts();
   const int n = tessellator.lattice_size();
@@ -91,7 +94,8 @@ void say_plan(const TessellateOptions& options, const Tessellator& tessellator) 
                    std::to_string(patches.regular) + " regular, " +
                    std::to_string(patches.irregular) + " irregular) of " + std::to_string(n) +
                    " x " + std::to_string(n) + " quads, on " + std::to_string(options.threads) +
-                   (options.threads == 1 ? " thread" : " threads"));
+                   (options.threads == 1 ? " thread" : " threads") + " (control mesh " +
+                   build_seconds + ", set-up " + setup_seconds + ")");
 }
 
 }  // namespace
@@ -117,7 +121,9 @@ int run_tessellate(const TessellateOptions& options) {
       options.boundary.value_or(soup.boundary_tag.value_or(BoundaryMode::kEdgeAndCorner));
   say(options, "read " + display_name(options.input) + ": " + std::to_string(soup.faces()) +
                    " faces (" + seconds_text(start) + ")");
+  const auto build_start = std::chrono::steady_clock::now();
   const ControlMesh control = build_control_mesh(std::move(soup));
+  const std::string build_seconds = seconds_text(build_start);
 
   TessellationOptions tess;
   tess.depth = options.depth;
@@ -126,8 +132,9 @@ int run_tessellate(const TessellateOptions& options) {
   tess.uv = options.uv;
   tess.normals = true;
   tess.threads = options.threads;
+  const auto setup_start = std::chrono::steady_clock::now();
   const Tessellator tessellator(control, tess);
-  say_plan(options, tessellator);
+  say_plan(options, tessellator, build_seconds, seconds_text(setup_start));
 
   ProgressBar bar("faces", progress_enabled(options.progress));
   WriteOptions write;

@@ -83,6 +83,8 @@ TEST_F(CommandsCli, VerboseSaysEachStage) {
   EXPECT_NE(lines[0].find("180 faces"), std::string::npos) << lines[0];
   EXPECT_EQ(lines[1].rfind("fdtess: depth 2: 732 patches (378 regular, 354 irregular)", 0), 0u)
       << lines[1];
+  EXPECT_NE(lines[1].find("on 1 thread (control mesh "), std::string::npos) << lines[1];
+  EXPECT_NE(lines[1].find(" s, set-up "), std::string::npos) << lines[1];
   // 2930 welded samples, and a vertex more per extra side of a sample on spot's UV seams.
   EXPECT_EQ(lines[2].rfind("fdtess: wrote x.glb (glb): 3229 vertices, 5856 triangles", 0), 0u)
       << lines[2];
