@@ -2,7 +2,9 @@
 // order with bit-identical samples, whatever the thread count and however faces are cut.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstring>
+#include <memory>
 #include <vector>
 
 #include "tess/parallel_tessellation.h"
@@ -51,6 +53,45 @@ TEST(ParallelTessellation, MatchesTheSerialRunBitForBit) {
       }
     }
   }
+}
+
+// A sink that only notes where it lies in memory.
+class PlacedSink : public ChunkSink {
+ public:
+  void clear() override {}
+  void begin_face(std::uint32_t, int) override {}
+  void samples(const SampleSpan&) override {}
+  void end_face(std::uint32_t) override {}
+  char bytes[24] = {};  // smaller than a cache line: packed, two sinks would share one
+};
+
+// The workers write their chunks' sinks at once, so no two sinks may share a cache line.
+TEST(ParallelTessellation, NoTwoChunkSinksShareACacheLine) {
+  const ControlMesh control = load_mesh("data/cube.obj");
+  TessellationOptions options;
+  options.depth = 2;
+  const Tessellator tess(control, options);
+  std::vector<const PlacedSink*> sinks;
+  run_parallel_chunks(
+      tess, {3, 5}, 0, tess.faces(),
+      [&sinks] {
+        auto sink = std::make_unique<PlacedSink>();
+        sinks.push_back(sink.get());
+        return sink;
+      },
+      [](ChunkSink&) {});
+  ASSERT_GE(sinks.size(), 2u);
+  for (const PlacedSink* a : sinks) {
+    const auto begin = reinterpret_cast<std::uintptr_t>(a);
+    EXPECT_EQ(begin % kCacheLine, 0u);
+    for (const PlacedSink* b : sinks) {
+      const auto other = reinterpret_cast<std::uintptr_t>(b);
+      if (a != b) {
+        EXPECT_TRUE(other + sizeof(PlacedSink) <= begin || begin + sizeof(PlacedSink) <= other);
+      }
+    }
+  }
+  EXPECT_EQ(sizeof(PlacedSink) % kCacheLine, 0u);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "out/binary_stream.h"
 
+#include <tbb/enumerable_thread_specific.h>
+
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
@@ -127,8 +129,13 @@ struct QuadBlock {
   };
   std::vector<Rows> rows;
   std::vector<unsigned char> bytes;
-  std::vector<std::uint64_t> below, above;
   int faces_begun = 0;
+};
+
+// A worker's index rows, rewritten for every row it encodes: kept per thread and allocated by
+// that thread, since in a block they would share cache lines with a block on the other core.
+struct IndexRowScratch {
+  std::vector<std::uint64_t> below, above;
 };
 
 // The pass on `threads` threads: blocks of about kBlockQuads quads are encoded in parallel and
@@ -143,6 +150,7 @@ void write_quad_rows_in_parallel(const LatticeNumbering& numbering, std::size_t 
   const std::size_t rows_per_block = std::max<std::size_t>(1, kBlockQuads / static_cast<std::size_t>(n));
   std::uint32_t face = numbering.range().first;
   int row = 0;
+  tbb::enumerable_thread_specific<IndexRowScratch> scratch;
   ordered_pipeline<QuadBlock>(
       threads,
       [&](QuadBlock& block) {
@@ -168,14 +176,15 @@ void write_quad_rows_in_parallel(const LatticeNumbering& numbering, std::size_t 
         return !block.rows.empty() || block.faces_begun > 0;
       },
       [&](QuadBlock& block) {
-        block.below.resize(static_cast<std::size_t>(n) + 1);
-        block.above.resize(static_cast<std::size_t>(n) + 1);
+        IndexRowScratch& index_rows = scratch.local();
+        index_rows.below.resize(static_cast<std::size_t>(n) + 1);
+        index_rows.above.resize(static_cast<std::size_t>(n) + 1);
         std::size_t rows = 0;
         for (const QuadBlock::Rows& r : block.rows) rows += static_cast<std::size_t>(r.end - r.begin);
         block.bytes.resize(rows * static_cast<std::size_t>(n) * quad_bytes);
         unsigned char* p = block.bytes.data();
         for (const QuadBlock::Rows& r : block.rows)
-          for_each_index_row(numbering, r.face, r.begin, r.end, block.below, block.above,
+          for_each_index_row(numbering, r.face, r.begin, r.end, index_rows.below, index_rows.above,
                              [&](const std::uint64_t* lo, const std::uint64_t* hi) { p = encode_row(p, lo, hi, n); });
       },
       [&](QuadBlock& block) {

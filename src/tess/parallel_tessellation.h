@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "tess/tessellator.h"
+#include "util/cache_line.h"
 
 namespace fdtess {
 
@@ -25,8 +26,11 @@ inline void run_parallel(const Tessellator& tessellator, SampleSink& sink, const
 }
 
 // A sink that one chunk of rows is tessellated into on a worker thread. Chunk sinks are
-// reused: clear() comes before each new chunk.
-class ChunkSink : public SampleSink {
+// reused: clear() comes before each new chunk. The slots' sinks are made one after another on
+// one thread, then written by different workers at once, with every row: each sink starts and
+// ends on its own cache lines (kCacheLine), or the cores take the lines between two sinks from
+// each other (false sharing, which cost the PLY vertex pass a fifth of its time at -j 2).
+class alignas(kCacheLine) ChunkSink : public SampleSink {
  public:
   virtual void clear() = 0;
 };

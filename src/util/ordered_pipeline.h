@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "util/cache_line.h"
+
 namespace fdtess {
 
 // next(item) fills the next item (serially, in order; false when there is no more),
@@ -17,7 +19,13 @@ namespace fdtess {
 template <class Item, class Next, class Make, class Use>
 void ordered_pipeline(int threads, Next&& next, Make&& make, Use&& use) {
   const std::size_t slots = 2 * static_cast<std::size_t>(threads < 1 ? 1 : threads);
-  std::vector<Item> items(slots);
+  // A slot to a cache line or more: the serial stages fill one slot while a worker reads or
+  // writes the next, and neighbours on one line would pass it between the cores (false
+  // sharing).
+  struct alignas(kCacheLine) Slot {
+    Item item;
+  };
+  std::vector<Slot> items(slots);
   std::size_t count = 0;
   tbb::task_arena arena(threads < 1 ? 1 : threads);
   arena.execute([&] {
@@ -27,7 +35,7 @@ void ordered_pipeline(int threads, Next&& next, Make&& make, Use&& use) {
                                       [&](tbb::flow_control& fc) -> Item* {
                                         // Items finish in order, so slot k % slots is free
                                         // again when item k starts.
-                                        Item* item = &items[count++ % slots];
+                                        Item* item = &items[count++ % slots].item;
                                         if (!next(*item)) {
                                           fc.stop();
                                           return nullptr;
