@@ -349,6 +349,47 @@ TEST(ObjErrors, BinaryDataIsNotAnObjFile) {
   EXPECT_CONTAINS(obj_error(kTriangle + "\x89PNG\n"), "test.obj:line 4: unknown statement");
 }
 
+TEST(ObjErrors, AControlByteIsFoundAtAnyColumn) {
+  // Lines are checked eight bytes at a time: a control byte in the first word, a later one and
+  // the tail must all be found, and named at their column.
+  for (std::size_t column = 9; column <= 30; ++column) {
+    for (const char bad : {'\x7f', '\x01', '\x1f'}) {
+      std::string comment = "# " + std::string(40, 'x');
+      comment[column - 9] = bad;
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02x", static_cast<unsigned char>(bad));
+      EXPECT_CONTAINS(obj_error(kTriangle + "f 1 2 3 " + comment + "\n"),
+                      "test.obj:line 4: control character " + std::string(hex) + " at column " +
+                          std::to_string(column));
+    }
+  }
+  // Blanks other than the space, and UTF-8 text, are not control bytes.
+  EXPECT_EQ(obj(kTriangle + "f\t1\v2\f3\t# caf\xc3\xa9 \xe2\x80\x94 na\xc3\xafve \xff\n").faces(), 1u);
+}
+
+TEST(ObjErrors, IndicesReadAsIntegersWithOptionalSigns) {
+  EXPECT_EQ(obj(kTriangle + "f +1 2 -1\n").face_vertices, (std::vector<std::uint32_t>{0, 1, 2}));
+  EXPECT_CONTAINS(obj_error(kTriangle + "f 1 2 3x\n"), "column 7: '3x' is not a vertex index");
+  EXPECT_CONTAINS(obj_error(kTriangle + "f 1 2 -\n"), "column 7: '-' is not a vertex index");
+  EXPECT_CONTAINS(obj_error(kTriangle + "f 1 2 +-3\n"), "column 7: '+-3' is not a vertex index");
+  // 18 digits and more, up to int64's limits and past them.
+  EXPECT_CONTAINS(obj_error(kTriangle + "f 1 2 999999999999999999\n"),
+                  "vertex index 999999999999999999 is too large");
+  EXPECT_CONTAINS(obj_error(kTriangle + "f 1 2 9223372036854775807\n"),
+                  "vertex index 9223372036854775807 is too large");
+  EXPECT_CONTAINS(obj_error(kTriangle + "f 1 2 9223372036854775808\n"),
+                  "'9223372036854775808' is not a vertex index");
+  EXPECT_CONTAINS(obj_error(kTriangle + "f 1 2 -9223372036854775808\n"),
+                  "relative vertex index -9223372036854775808 reaches before the first one");
+  EXPECT_CONTAINS(obj_error(kTriangle + "f 1 2 -9223372036854775809\n"),
+                  "'-9223372036854775809' is not a vertex index");
+}
+
+TEST(ObjErrors, TagCountsLargerThanALineAreRejected) {
+  EXPECT_CONTAINS(obj_error(kTriangle + "f 1 2 3\nt crease 9223372036854775807/1/0 1 2 3\n"),
+                  "test.obj:line 5: column 10: '9223372036854775807/1/0' declares more arguments than a line can hold");
+}
+
 // Endless bytes without a line end: a 64 MiB line limit stops reading them.
 class EndlessJunk : public std::streambuf {
  protected:

@@ -69,6 +69,16 @@ class LineReader {
   bool skip_lf_ = false;  // the last line ended in '\r' at the end of the buffer
 };
 
+// The first '\n' or '\r' in [first, last), or last. Two memchr scans, which take many bytes
+// per step, instead of one test per byte: a lone '\r' ends a line but is rare, so the scan for
+// it stops at the next '\n'.
+const char* line_end(const char* first, const char* last) {
+  const auto* lf = static_cast<const char*>(std::memchr(first, '\n', static_cast<std::size_t>(last - first)));
+  const char* stop = lf ? lf : last;
+  const auto* cr = static_cast<const char*>(std::memchr(first, '\r', static_cast<std::size_t>(stop - first)));
+  return cr ? cr : stop;
+}
+
 bool LineReader::next(std::string_view& line) {
   std::size_t scanned = 0;  // bytes after begin_ known to hold no line end
   for (;;) {
@@ -78,8 +88,7 @@ bool LineReader::next(std::string_view& line) {
     }
     const char* first = buf_.data() + begin_;
     const char* last = buf_.data() + end_;
-    const char* stop =
-        std::find_if(first + scanned, last, [](char c) { return c == '\n' || c == '\r'; });
+    const char* stop = line_end(first + scanned, last);
     if (stop != last) {
       line = std::string_view(first, static_cast<std::size_t>(stop - first));
       begin_ = static_cast<std::size_t>(stop - buf_.data()) + 1;
@@ -121,12 +130,32 @@ bool LineReader::fill() {
   return got > 0;
 }
 
+// "line 12", made in place: this runs for every face of a large file.
+std::string line_label(std::size_t line) {
+  char text[32] = "line ";
+  const auto end = std::to_chars(text + 5, text + sizeof text, line).ptr;
+  return std::string(text, static_cast<std::size_t>(end - text));
+}
+
+// A whole field as a decimal integer with an optional sign, as std::from_chars reads it (plus
+// a leading '+'); nothing when it is not one or is outside int64's range. This runs for every
+// corner of every face: up to 18 digits, which cannot overflow, a plain digit loop.
 std::optional<std::int64_t> parse_integer(std::string_view s) {
   if (s.size() > 1 && s[0] == '+' && s[1] != '-' && s[1] != '+') s.remove_prefix(1);
+  const std::string_view digits = s.starts_with('-') ? s.substr(1) : s;
+  if (digits.empty() || digits.size() > 18) {
+    std::int64_t value = 0;
+    auto [stop, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+    if (ec != std::errc() || stop != s.data() + s.size()) return std::nullopt;
+    return value;
+  }
   std::int64_t value = 0;
-  auto [stop, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
-  if (ec != std::errc() || stop != s.data() + s.size()) return std::nullopt;
-  return value;
+  for (const char c : digits) {
+    const auto digit = static_cast<unsigned>(c - '0');
+    if (digit > 9) return std::nullopt;
+    value = value * 10 + digit;
+  }
+  return digits.size() < s.size() ? -value : value;
 }
 
 // The kinds of element a face or tag refers to, for checking indices and naming them.
@@ -206,8 +235,29 @@ class ObjParser {
   std::uint32_t usemtl_ = kNoMaterial;  // the usemtl_names_ entry of the faces being read
 };
 
+// True when a byte of `line` is below 0x20 (a control character, or a blank other than the
+// space) or is 0x7f, tested eight bytes at a time; check_text looks closer only then.
+bool may_hold_control_byte(std::string_view line) {
+  constexpr std::uint64_t kOnes = 0x0101010101010101u, kHighBits = 0x8080808080808080u;
+  std::uint64_t found = 0;
+  std::size_t i = 0;
+  for (; i + 8 <= line.size(); i += 8) {
+    std::uint64_t x;
+    std::memcpy(&x, line.data() + i, 8);
+    const std::uint64_t del = x ^ (0x7f * kOnes);  // a zero byte where x holds 0x7f
+    // A byte below n sets its high bit in (x - n * kOnes) & ~x (exact for "any", n <= 128).
+    found |= ((x - 0x20 * kOnes) & ~x & kHighBits) | ((del - kOnes) & ~del & kHighBits);
+  }
+  for (; i < line.size(); ++i) {
+    const auto c = static_cast<unsigned char>(line[i]);
+    found |= c < 0x20 || c == 0x7f;
+  }
+  return found != 0;
+}
+
 // Rejects text no OBJ writer makes: control characters (binary data or UTF-16 text).
 void ObjParser::check_text(std::string_view line) const {
+  if (!may_hold_control_byte(line)) return;  // most lines: eight bytes per test
   for (std::size_t i = 0; i < line.size(); ++i) {
     const auto c = static_cast<unsigned char>(line[i]);
     if ((c >= 0x20 && c != 0x7f) || is_blank(line[i])) continue;
@@ -324,7 +374,7 @@ void ObjParser::parse_face(Fields& fields) {
   soup_.face_vertices.insert(soup_.face_vertices.end(), corners_.begin(), corners_.end());
   soup_.face_offsets.push_back(static_cast<std::uint32_t>(soup_.face_vertices.size()));
   soup_.corner_uv.insert(soup_.corner_uv.end(), corner_uvs_.begin(), corner_uvs_.end());
-  soup_.face_origin.push_back("line " + std::to_string(line_));
+  soup_.face_origin.push_back(line_label(line_));
   if (!usemtl_names_.empty()) soup_.face_material.push_back(usemtl_);
 }
 
@@ -365,7 +415,7 @@ std::uint32_t ObjParser::resolve(std::string_view text, Ref kind, std::size_t co
   const auto read_so_far = static_cast<std::int64_t>(count_of(kind));
   if (*value == 0) fail(where() + ref_name(kind) + " index 0 is invalid (OBJ indices start at 1)");
   if (*value < 0) {
-    if (-*value > read_so_far) {
+    if (*value < -read_so_far) {  // not -*value, which overflows for INT64_MIN
       fail(where() + "relative " + ref_name(kind) + " index " + std::to_string(*value) +
            " reaches before the first one (" + std::to_string(read_so_far) + " read so far)");
     }
@@ -443,6 +493,13 @@ Tag ObjParser::read_tag(Fields& fields) const {
   if (n[0] < 0 || n[1] < 0 || n[2] < 0) {
     fail("column " + std::to_string(fields.column(*counts)) + ": '" +
          std::string(counts->substr(0, 40)) + "' is not a tag's argument counts nint/nfloat/nstring");
+  }
+  // A line cannot hold more arguments than bytes; the bound also keeps the sum of the counts
+  // from overflowing.
+  constexpr auto kMostArguments = static_cast<std::int64_t>(kMaxLineBytes);
+  if (n[0] > kMostArguments || n[1] > kMostArguments || n[2] > kMostArguments) {
+    fail("column " + std::to_string(fields.column(*counts)) + ": '" +
+         std::string(counts->substr(0, 40)) + "' declares more arguments than a line can hold");
   }
   const std::string prefix = "t " + std::string(tag.name) + ": ";
   for (std::int64_t k = 0; k < n[0] + n[1] + n[2]; ++k) {
