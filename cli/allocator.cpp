@@ -13,7 +13,7 @@
 // default "madvise" setting honours. Where huge pages are off or unavailable the request is
 // refused and mimalloc goes on with ordinary pages. Linking the library is what replaces malloc
 // and operator new for the whole process (CMakeLists.txt links it to the program only, not to
-// the tests or benchmarks).
+// the test programs or bench/tessellate, which keep the system allocator).
 #include "allocator.h"
 
 #if FDTESS_MIMALLOC
