@@ -73,6 +73,7 @@ class LineReader {
 // per step, instead of one test per byte: a lone '\r' ends a line but is rare, so the scan for
 // it stops at the next '\n'.
 const char* line_end(const char* first, const char* last) {
+  if (first == last) return last;  // before the first read both are null, which memchr rejects
   const auto* lf = static_cast<const char*>(std::memchr(first, '\n', static_cast<std::size_t>(last - first)));
   const char* stop = lf ? lf : last;
   const auto* cr = static_cast<const char*>(std::memchr(first, '\r', static_cast<std::size_t>(stop - first)));
