@@ -47,6 +47,14 @@ constexpr std::size_t kPairwiseRepeatCheck = 16;
 // The name used for the input in messages: InputError prints "<stdin>" for an empty name.
 std::string message_name(const std::string& source) { return source == "-" ? "" : source; }
 
+// "line 12", the place every message and face label names; made in place, since it runs for
+// every face of a large file.
+std::string line_label(std::size_t line) {
+  char text[32] = "line ";
+  const auto end = std::to_chars(text + 5, text + sizeof text, line).ptr;
+  return std::string(text, static_cast<std::size_t>(end - text));
+}
+
 // Splits a stream into physical lines ending at "\n", "\r\n" or a lone "\r", holding at most
 // one line and one chunk in memory.
 class LineReader {
@@ -116,7 +124,7 @@ bool LineReader::fill() {
   if (eof_) return false;
   const std::size_t unread = end_ - begin_;
   if (unread >= kMaxLineBytes) {
-    throw InputError(file_, "line " + std::to_string(number_ + 1),
+    throw InputError(file_, line_label(number_ + 1),
                      "line longer than 64 MiB: not an OBJ text file");
   }
   if (unread > 0) std::memmove(buf_.data(), buf_.data() + begin_, unread);
@@ -125,17 +133,10 @@ bool LineReader::fill() {
   buf_.resize(unread + kChunkBytes);
   in_.read(buf_.data() + end_, static_cast<std::streamsize>(kChunkBytes));
   const auto got = static_cast<std::size_t>(in_.gcount());
-  if (in_.bad()) throw InputError(file_, "line " + std::to_string(number_ + 1), "read error");
+  if (in_.bad()) throw InputError(file_, line_label(number_ + 1), "read error");
   end_ += got;
   if (!in_) eof_ = true;
   return got > 0;
-}
-
-// "line 12", made in place: this runs for every face of a large file.
-std::string line_label(std::size_t line) {
-  char text[32] = "line ";
-  const auto end = std::to_chars(text + 5, text + sizeof text, line).ptr;
-  return std::string(text, static_cast<std::size_t>(end - text));
 }
 
 // A whole field as a decimal integer with an optional sign, as std::from_chars reads it (plus
@@ -188,7 +189,7 @@ class ObjParser {
 
  private:
   [[noreturn]] void fail(const std::string& message) const {
-    throw InputError(file_, "line " + std::to_string(line_), message);
+    throw InputError(file_, line_label(line_), message);
   }
   void warn(const std::string& message) {
     soup_.warnings.push_back((file_.empty() ? "<stdin>" : file_) + ":line " +
@@ -664,7 +665,7 @@ std::string ObjParser::describe_pending(const PendingRef& ref) const {
 PolygonSoup ObjParser::finish(std::size_t lines) {
   for (const PendingRef& ref : pending_) {
     if (ref.index >= count_of(ref.kind)) {
-      throw InputError(file_, "line " + std::to_string(ref.line), describe_pending(ref));
+      throw InputError(file_, line_label(ref.line), describe_pending(ref));
     }
   }
   if (soup_.faces() == 0) {
