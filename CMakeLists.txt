@@ -42,7 +42,7 @@ target_include_directories(fdtess_core PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/ge
 target_include_directories(fdtess_core SYSTEM PUBLIC ${CGAL_INCLUDE_DIRS})
 target_include_directories(fdtess_core SYSTEM PRIVATE ${draco_INCLUDE_DIRS})
 target_link_libraries(fdtess_core PUBLIC nlohmann_json::nlohmann_json TBB::tbb Threads::Threads
-                      PRIVATE draco::draco)
+                      PRIVATE draco::draco_static)
 # The row kernel takes square roots of sums of squares, never negative: without errno to set,
 # sqrt is one instruction and the per-sample loop has no call-out branch.
 set_source_files_properties(src/tess/row_kernel.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -60,13 +60,33 @@ TEST(FloatVertices, GiveTheBitsOfFloatVertexForEveryKindOfSpan) {
         s.positions = data.positions.data();
         s.normals = normals ? data.normals.data() : nullptr;
         s.uvs = uvs ? data.uvs.data() : nullptr;
-        // A sub-range, so that the offsets are exercised.
-        const int k0 = 3, k1 = s.count - 2;
-        std::vector<FloatVertex> fast(k1 - k0);
-        float_vertices(s, k0, k1, origin, fast.data());
-        for (int k = k0; k < k1; ++k)
-          EXPECT_TRUE(same_bits(fast[k - k0], float_vertex(s, k, origin))) << "sample " << k;
+        // Every start and length, so that the steps of four samples and the rest start
+        // anywhere; the record after the range must be left alone.
+        for (int k0 = 0; k0 < 5; ++k0)
+          for (int k1 = k0; k1 <= s.count; ++k1) {
+            std::vector<FloatVertex> fast(k1 - k0 + 1);
+            const FloatVertex guard{{7, 7, 7}, {7, 7, 7}, {7, 7}};
+            fast.back() = guard;
+            float_vertices(s, k0, k1, origin, fast.data());
+            for (int k = k0; k < k1; ++k)
+              ASSERT_TRUE(same_bits(fast[k - k0], float_vertex(s, k, origin))) << "samples " << k0 << ".." << k1 << ", sample " << k;
+            ASSERT_TRUE(same_bits(fast.back(), guard)) << "samples " << k0 << ".." << k1 << " wrote past the range";
+          }
       }
+}
+
+TEST(VertexRecords, AreEachVertexStoredByStoreVertexLeForEveryRunLength) {
+  std::vector<FloatVertex> run;
+  for (int k = 0; k < 19; ++k)
+    run.push_back({{float(k), -0.5f * k, 1e-3f * k}, {0.6f, float(k % 2), -0.8f}, {0.25f * k, float(k) / 19}});
+  for (const bool uvs : {false, true})
+    for (std::size_t count = 0; count <= run.size(); ++count) {
+      const std::size_t bytes = vertex_bytes(uvs);
+      std::vector<unsigned char> fast(count * bytes + 8, 0xa5), slow(count * bytes + 8, 0xa5);
+      encode_vertex_records(std::span<const FloatVertex>(run).first(count), uvs, fast.data());
+      for (std::size_t k = 0; k < count; ++k) store_vertex_le(slow.data() + k * bytes, run[k], uvs);
+      EXPECT_EQ(fast, slow) << count << " vertices" << (uvs ? " with uvs" : "") << " (the 8 bytes after must stay)";
+    }
 }
 
 TEST(FloatVertices, PutPlusZWhereTheNormalIsZeroAndKeepATinyComponent) {

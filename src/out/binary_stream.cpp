@@ -6,7 +6,12 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "util/cpu_features.h"
 #include "util/ordered_pipeline.h"
+
+#if FDTESS_X86_SIMD
+#include <immintrin.h>
+#endif
 
 namespace fdtess {
 
@@ -50,7 +55,29 @@ void Base64Stream::emit(int n) {
   held_ = 0;
 }
 
+namespace {
+
+#if FDTESS_X86_SIMD
+// Records without texture coordinates, each but the last copied as its whole FloatVertex in
+// one 32-byte move: the last 8 bytes (the texture coordinate) fall on the next record, which
+// overwrites them. Little-endian, as x86 is. A third of the instructions of a 16- and an
+// 8-byte copy per vertex.
+__attribute__((target("avx2"))) void encode_records_by_overlap(std::span<const FloatVertex> run, unsigned char* p) {
+  const std::size_t last = run.size() - 1;
+#pragma GCC unroll 4
+  for (std::size_t k = 0; k < last; ++k)
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(p + k * kVertexBytes),
+                        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&run[k])));
+  store_vertex_le(p + last * kVertexBytes, run[last], false);
+}
+#endif
+
+}  // namespace
+
 void encode_vertex_records(std::span<const FloatVertex> run, bool uvs, unsigned char* p) {
+#if FDTESS_X86_SIMD
+  if (!uvs && !run.empty() && has_avx2()) return encode_records_by_overlap(run, p);
+#endif
   // One loop per record layout: a layout tested per vertex keeps the stores apart (about twice
   // the instructions per vertex).
   if (uvs) {

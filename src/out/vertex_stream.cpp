@@ -150,72 +150,6 @@ void run_range_in_parallel(const Tessellator& tessellator, const LatticeNumberin
 }  // namespace
 
 namespace {
-
-// GCC and Clang generic vectors: four doubles in, four floats out, one conversion instruction
-// with AVX.
-typedef double Doubles4 __attribute__((vector_size(32)));
-typedef float Floats4 __attribute__((vector_size(16)));
-
-inline __attribute__((always_inline)) Floats4 to_floats(const Vec3r& v) {
-  const Doubles4 d = {v.x, v.y, v.z, 0};
-  return __builtin_convertvector(d, Floats4);
-}
-
-// float_vertex's loop for one combination of what the span carries. The 16-byte stores of
-// position and normal each spill one float into the next member, which the next store
-// overwrites: the record is written front to back.
-// Whether the three floats of a converted 3-vector (its fourth lane is zero) are all zero,
-// either sign, by their bits.
-inline __attribute__((always_inline)) bool is_zero(const Floats4& v) {
-  std::uint64_t lanes[2];
-  std::memcpy(lanes, &v, sizeof lanes);
-  return ((lanes[0] | lanes[1]) & 0x7fffffff7fffffffull) == 0;
-}
-
-template <bool kNormals, bool kUvs>
-inline __attribute__((always_inline)) void convert_run(const SampleSpan& s, int k0, int k1,
-                                                       UvOrigin origin, FloatVertex* out) {
-  static_assert(offsetof(FloatVertex, normal) == 12 && offsetof(FloatVertex, uv) == 24);
-  // Locals, so that the stores through `out` do not make the compiler reload them.
-  const Vec3r* positions = s.positions;
-  const Vec3r* normals = s.normals;
-  const Vec2r* uvs = s.uvs;
-  const bool flip = origin == UvOrigin::kTop;
-  const Floats4 up = {0, 0, 1, 0};
-  for (int k = k0; k < k1; ++k, ++out) {
-    auto* bytes = reinterpret_cast<unsigned char*>(out);
-    const Floats4 p = to_floats(positions[k]);
-    std::memcpy(bytes, &p, sizeof p);
-    Floats4 n = up;
-    if constexpr (kNormals) {
-      const Floats4 rounded = to_floats(normals[k]);
-      if (!is_zero(rounded)) n = rounded;
-    }
-    std::memcpy(bytes + 12, &n, sizeof n);
-    float uv[2] = {0, 0};
-    if constexpr (kUvs) {
-      uv[0] = float(uvs[k].x);
-      uv[1] = float(flip ? 1 - uvs[k].y : uvs[k].y);
-    }
-    std::memcpy(bytes + 24, uv, sizeof uv);
-  }
-}
-
-}  // namespace
-
-__attribute__((target_clones("avx2", "default")))
-void float_vertices(const SampleSpan& s, int k0, int k1, UvOrigin origin, FloatVertex* out) {
-  if (s.normals && s.uvs)
-    convert_run<true, true>(s, k0, k1, origin, out);
-  else if (s.normals)
-    convert_run<true, false>(s, k0, k1, origin, out);
-  else if (s.uvs)
-    convert_run<false, true>(s, k0, k1, origin, out);
-  else
-    convert_run<false, false>(s, k0, k1, origin, out);
-}
-
-namespace {
 // A whole FloatVertex as one vector: position, normal, texture coordinate.
 typedef float Floats8 __attribute__((vector_size(32)));
 static_assert(sizeof(Floats8) == sizeof(FloatVertex));
@@ -228,6 +162,7 @@ __attribute__((target_clones("avx2", "default")))
 void add_to_bounds(std::span<const FloatVertex> run, Bounds& bounds) {
   Floats8 lo = {bounds.min[0], bounds.min[1], bounds.min[2], 0, 0, 0, bounds.uv_min[0], bounds.uv_min[1]};
   Floats8 hi = {bounds.max[0], bounds.max[1], bounds.max[2], 0, 0, 0, bounds.uv_max[0], bounds.uv_max[1]};
+#pragma GCC unroll 4
   for (const FloatVertex& vertex : run) {
     Floats8 v;
     std::memcpy(&v, &vertex, sizeof v);
