@@ -1,5 +1,5 @@
-// The SIMD row kernel against its plain scalar specification: the same bits, sample for
-// sample; and a face emitted through runs (row starts stepped along v) against the same face
+// The SIMD row kernels against their plain scalar specification: the same bits, sample for
+// sample (fd_four_rows against fd_row, row by row); and a face emitted through runs (row starts stepped along v) against the same face
 // emitted sample by sample (row starts set up per row), equal to rounding.
 #include <gtest/gtest.h>
 
@@ -11,6 +11,7 @@
 
 #include "tess/face_emitter.h"
 #include "tess/row_kernel.h"
+#include "tess/whole_patch_emitter.h"
 
 namespace fdtess::testing {
 namespace {
@@ -104,6 +105,75 @@ TEST(RowKernel, WritesNothingPastItsSlack) {
   }
 }
 
+// Four rows side by side against fd_row one row at a time: the same bits for every sample,
+// with and without normals, including rows whose tangents are parallel at a sample (a zero
+// normal in one lane among unit ones) and rows whose tangents are zero throughout.
+TEST(FourRowKernel, GivesFdRowsBitsInEveryLane) {
+  std::mt19937 rng(23);
+  for (int count : {1, 2, 3, 5, 64, 65, 257}) {
+    for (bool with_normals : {true, false}) {
+      RowDifferences rows[4] = {random_start(rng), random_start(rng), random_start(rng), random_start(rng)};
+      // Row 1: du = (1, 0, 0), dv = (0, k - 2, 0) at sample k, parallel at sample 2 only.
+      rows[1].du[0] = {1, 0, 0, 0};
+      rows[1].du[1] = rows[1].du[2] = {};
+      rows[1].dv[0] = {0, -2, 0, 0};
+      rows[1].dv[1] = {0, 1, 0, 0};
+      rows[1].dv[2] = rows[1].dv[3] = {};
+      // Row 3: no tangents at all.
+      for (Lane4& x : rows[3].du) x = {};
+      for (Lane4& x : rows[3].dv) x = {};
+      std::vector<Vec3r> p4[4], n4[4], p1[4], n1[4];
+      Vec3r* positions[4];
+      Vec3r* normals[4];
+      for (int r = 0; r < 4; ++r) {
+        for (auto* v : {&p4[r], &n4[r], &p1[r], &n1[r]}) v->assign(count + kRowKernelSlack, Vec3r{7, 7, 7});
+        positions[r] = p4[r].data();
+        normals[r] = n4[r].data();
+        fd_row(rows[r], 0, count, p1[r].data(), with_normals ? n1[r].data() : nullptr);
+      }
+      const RowDifferences* const starts[4] = {&rows[0], &rows[1], &rows[2], &rows[3]};
+      fd_four_rows(starts, count, positions, with_normals ? normals : nullptr);
+      for (int r = 0; r < 4; ++r) {
+        int position_mismatches = 0, normal_mismatches = 0;
+        for (int k = 0; k < count; ++k) {
+          position_mismatches += !same_bits(p4[r][k], p1[r][k]);
+          if (with_normals) normal_mismatches += !same_bits(n4[r][k], n1[r][k]);
+        }
+        EXPECT_EQ(position_mismatches, 0) << "row " << r << ", count " << count;
+        EXPECT_EQ(normal_mismatches, 0) << "row " << r << ", count " << count;
+      }
+      if (with_normals) {
+        if (count > 2) {
+          EXPECT_TRUE(same_bits(n4[1][2], Vec3r{0, 0, 0})) << "the parallel sample";
+        }
+        EXPECT_TRUE(same_bits(n4[3][0], Vec3r{0, 0, 0})) << "the row without tangents";
+      }
+    }
+  }
+}
+
+TEST(FourRowKernel, WritesNothingPastItsSlack) {
+  std::mt19937 rng(6);
+  RowDifferences rows[4] = {random_start(rng), random_start(rng), random_start(rng), random_start(rng)};
+  const RowDifferences* const starts[4] = {&rows[0], &rows[1], &rows[2], &rows[3]};
+  constexpr int kCount = 9;
+  std::vector<Vec3r> p[4], n[4];
+  Vec3r* positions[4];
+  Vec3r* normals[4];
+  for (int r = 0; r < 4; ++r) {
+    p[r].assign(kCount + kRowKernelSlack + 2, Vec3r{7, 7, 7});
+    n[r] = p[r];
+    positions[r] = p[r].data();
+    normals[r] = n[r].data();
+  }
+  fd_four_rows(starts, kCount, positions, normals);
+  for (int r = 0; r < 4; ++r)
+    for (std::size_t k = kCount + kRowKernelSlack; k < p[r].size(); ++k) {
+      EXPECT_TRUE(same_bits(p[r][k], Vec3r{7, 7, 7})) << "row " << r << ", " << k;
+      EXPECT_TRUE(same_bits(n[r][k], Vec3r{7, 7, 7})) << "row " << r << ", " << k;
+    }
+}
+
 // Records every sample of a face, through runs (the production path) or one by one.
 template <bool kRuns>
 struct Recorder {
@@ -120,9 +190,10 @@ struct Recorder {
 template <>
 struct Recorder<true> : Recorder<false> {
   using Recorder<false>::Recorder;
+  bool with_normals = true;
   void run(int i, int j, const RowDifferences& d, int skip, int count) {
     std::vector<Vec3r> p(count + kRowKernelSlack), n(count + kRowKernelSlack);
-    fd_row(d, skip, count, p.data(), n.data());
+    fd_row(d, skip, count, p.data(), with_normals ? n.data() : nullptr);
     for (int k = 0; k < count; ++k) {
       positions[j * (size + 1) + i + k] = p[k];
       normals[j * (size + 1) + i + k] = n[k];
@@ -157,6 +228,73 @@ TEST(RowKernel, AFaceEmittedInRunsMatchesTheSameFaceSampleBySample) {
   EXPECT_LE(position_error, 1e-12);
   EXPECT_LE(normal_error, 1e-10);
   EXPECT_GT(runs.positions.back().x * runs.positions.back().x, 0.0) << "the last sample was written";
+}
+
+// The rows of a whole-face patch, however the face is cut into bands of rows: bit for bit the
+// rows FaceEmitter gives (through fd_row), each once, in order.
+struct RowRecorder {
+  int length;
+  std::vector<Vec3r> positions, normals;
+  std::vector<int> rows;
+  explicit RowRecorder(int n) : length(n + 1), positions(length * length), normals(positions.size()) {}
+  void row(int j, const Vec3r* p, const Vec3r* n) {
+    rows.push_back(j);
+    std::copy(p, p + length, positions.begin() + j * length);
+    if (n) std::copy(n, n + length, normals.begin() + j * length);
+  }
+};
+
+TEST(WholePatchEmitter, GivesFaceEmittersRowsForEveryBand) {
+  std::mt19937 rng(8);
+  for (const int size : {1, 2, 4, 8, 32}) {
+    FacePlan plan;
+    plan.size = size;
+    ControlGrid grid;
+    for (auto& q : grid) q = random_vec(rng, 10.0);
+    plan.patches.push_back({0, 0, size, grid});
+    ASSERT_TRUE(is_whole_patch(plan));
+    for (const bool with_normals : {true, false}) {
+      Recorder<true> reference(size);
+      reference.with_normals = with_normals;
+      FaceEmitter<double>(with_normals).emit(plan, reference);
+      WholePatchEmitter emitter(with_normals);
+      for (int begin = 0; begin <= size; ++begin)
+        for (int end = begin + 1; end <= size + 1; end += (size > 8 ? 7 : 1)) {
+          RowRecorder rows(size);
+          emitter.emit(plan.patches[0], begin, end, rows);
+          std::vector<int> expected_rows;
+          for (int j = begin; j < end; ++j) expected_rows.push_back(j);
+          ASSERT_EQ(rows.rows, expected_rows) << "size " << size << ", rows " << begin << ".." << end;
+          int mismatches = 0;
+          for (int k = begin * (size + 1); k < end * (size + 1); ++k) {
+            mismatches += !same_bits(rows.positions[k], reference.positions[k]);
+            if (with_normals) mismatches += !same_bits(rows.normals[k], reference.normals[k]);
+          }
+          EXPECT_EQ(mismatches, 0) << "size " << size << ", rows " << begin << ".." << end
+                                   << (with_normals ? "" : ", no normals");
+        }
+    }
+  }
+}
+
+TEST(WholePatchEmitter, TakesOnlyPlansOfOnePatchOverTheWholeFace) {
+  FacePlan plan;
+  plan.size = 8;
+  plan.patches.push_back({0, 0, 8, ControlGrid{}});
+  EXPECT_TRUE(is_whole_patch(plan));
+  plan.patches[0].size = 4;
+  EXPECT_FALSE(is_whole_patch(plan)) << "a quarter of the face";
+  plan.patches[0].size = 8;
+  plan.points.push_back({8, 8, LimitSample{}});
+  EXPECT_FALSE(is_whole_patch(plan)) << "a mask point";
+  plan.points.clear();
+  plan.patches.push_back({0, 0, 8, ControlGrid{}});
+  EXPECT_FALSE(is_whole_patch(plan)) << "two patches";
+  plan.patches.pop_back();
+  EXPECT_TRUE(WholePatchEmitter::takes(plan));
+  plan.size = plan.patches[0].size = WholePatchEmitter::kMaxSamples;
+  EXPECT_TRUE(is_whole_patch(plan));
+  EXPECT_FALSE(WholePatchEmitter::takes(plan)) << "rows longer than the buffer's";
 }
 
 }  // namespace

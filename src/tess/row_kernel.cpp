@@ -1,37 +1,17 @@
 #include "tess/row_kernel.h"
 
+#include "tess/lane_vectors.h"
+
 #include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
 #include <cstring>
 
-// The helpers below take and give 32-byte vectors by reference, and are always inlined into
-// each clone of fd_row: no call passes a vector across the two clones' calling conventions.
-
 namespace fdtess {
 namespace {
 
-#define FDTESS_INLINE inline __attribute__((always_inline))
-
-// GCC's generic vectors: one 256-bit register with AVX, two 128-bit halves on the baseline.
-typedef double V4 __attribute__((vector_size(32)));
-typedef long long I4 __attribute__((vector_size(32)));
-
-FDTESS_INLINE void load(V4& r, const Lane4& v) { std::memcpy(&r, &v, sizeof r); }
-FDTESS_INLINE void save(Lane4& out, const V4& v) { std::memcpy(static_cast<void*>(&out), &v, sizeof v); }
-
-// Stores lanes x, y, z at `out` and lane w over the next element's x (see kRowKernelSlack).
-FDTESS_INLINE void store(Vec3r* out, const V4& v) { std::memcpy(static_cast<void*>(out), &v, sizeof v); }
-
-// Lanes (x, y, z, w) reordered: GCC and Clang name the same shuffle differently.
-#if defined(__clang__)
-#define FDTESS_SHUFFLE(v, a, b, c, d) __builtin_shufflevector(v, v, a, b, c, d)
-#define FDTESS_SHUFFLE2(v, w, a, b, c, d) __builtin_shufflevector(v, w, a, b, c, d)
-#else
-#define FDTESS_SHUFFLE(v, a, b, c, d) __builtin_shuffle(v, I4{a, b, c, d})
-#define FDTESS_SHUFFLE2(v, w, a, b, c, d) __builtin_shuffle(v, w, I4{a, b, c, d})
-#endif
+using namespace lanes;
 
 Lane4 lane4(const Vec3r& v) { return {v.x, v.y, v.z, 0}; }
 Vec3r vec3(const Lane4& v) { return {v.x, v.y, v.z}; }

@@ -59,6 +59,15 @@ inline constexpr int kRowKernelSlack = 1;
 void fd_row(const RowDifferences& d, int skip, int count, Vec3r* positions, Vec3r* normals,
             RowDifferences* next = nullptr);
 
+// fd_row of four rows side by side, from each one's current sample (no skip): samples
+// [0, count) of rows[r] into positions[r] and, when `normals` is not null, normals[r]. The bits
+// are fd_row's: each SIMD lane carries one row through the same operations in the same order,
+// with x, y and z in vectors of their own, so that a sample's cross product and length take
+// no shuffles and four rows share each square root and divide. positions[r] and normals[r]
+// need count + kRowKernelSlack elements.
+void fd_four_rows(const RowDifferences* const rows[4], int count, Vec3r* const positions[4],
+                  Vec3r* const* normals);
+
 // The same samples by the plain scalar loop, from `d`'s current one, leaving `d` after the
 // last; no slack needed.
 void fd_row_reference(RowDifferences& d, int count, Vec3r* positions, Vec3r* normals);

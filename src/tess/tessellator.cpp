@@ -11,6 +11,7 @@
 #include "mesh/uv_mesh.h"
 #include "tess/face_uvs.h"
 #include "tess/seam_positions.h"
+#include "tess/whole_patch_emitter.h"
 #include "tess/parallel_tessellation.h"
 #include "util/error.h"
 
@@ -107,6 +108,20 @@ class SpanBuffer {
   RowDifferences* rest_;
 };
 
+// A whole-patch face's rows to the sink, in the spans SpanBuffer would make of them: at most
+// kSpanCapacity samples each, from the start of the row.
+struct RowsToSink {
+  SampleSink& sink;
+  std::uint32_t face;
+  int length;
+  void row(int j, const Vec3r* positions, const Vec3r* normals) {
+    for (int first = 0; first < length; first += kSpanCapacity) {
+      const int count = std::min(kSpanCapacity, length - first);
+      sink.samples({face, j, first, count, positions + first, normals ? normals + first : nullptr, nullptr});
+    }
+  }
+};
+
 // "line 12" (or "mesh 0 primitive 1") for face f of the control mesh, else "face f".
 std::string face_place(const PolygonSoup& soup, std::size_t f) {
   if (f < soup.face_origin.size() && !soup.face_origin[f].empty()) return soup.face_origin[f];
@@ -189,7 +204,7 @@ const QuadMesh& Tessellator::welding_mesh() const {
 
 struct TessellationWorker::State {
   State(const Tessellator& t, const TessellationOptions& o, int max_valence, const QuadMesh& quads)
-      : gatherer(quads), planner(o.boundary, t.crease_method_, max_valence), emitter(o.normals), normals(o.normals) {
+      : gatherer(quads), planner(o.boundary, t.crease_method_, max_valence), emitter(o.normals), whole_patch(o.normals), normals(o.normals) {
     neighbourhood.reserve(neighbourhood_quads(max_valence), neighbourhood_points(max_valence));
   }
   // Texture coordinates and seam values, for a tessellator that has UVs.
@@ -202,6 +217,7 @@ struct TessellationWorker::State {
   FacePlan plan;
   ControlGrid fast_grid;
   FaceEmitter<double> emitter;
+  WholePatchEmitter whole_patch;
   SpanArrays spans;
   bool normals;
   std::size_t planned_face = SIZE_MAX;
@@ -250,7 +266,10 @@ void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin
     st.uvs->begin(id);
     st.borrowed->begin(tess_.seams_.of(id));
   }
-  if (st.uvs) {
+  if (!st.uvs && WholePatchEmitter::takes(st.plan)) {
+    RowsToSink rows{sink, id, st.plan.size + 1};
+    st.whole_patch.emit(st.plan.patches[0], row_begin, row_end, rows);
+  } else if (st.uvs) {
     SpanBuffer<true> buffer(sink, st.normals, st.uvs.get(), st.borrowed.get(), st.spans);
     buffer.begin(id);
     st.emitter.emit(st.plan, buffer, row_begin, row_end);

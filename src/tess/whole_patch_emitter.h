@@ -1,0 +1,96 @@
+#pragma once
+// The rows of a face that is one whole bicubic patch (every interior regular face), four rows
+// at a time by fd_four_rows. FaceEmitter gives the same rows one at a time, through fd_row;
+// here the rows' start differences are stepped exactly as FaceEmitter steps them, so the
+// samples are FaceEmitter's to the bit, for any band of rows.
+//
+// Three of the four rows wait in a buffer while the first goes out, so the buffer is a fixed
+// one, for rows of up to kMaxSamples (lattices up to depth 10: 197 KiB): the tessellator's memory
+// stays the same whatever the depth. Longer rows are left to FaceEmitter.
+#include <cstddef>
+#include <stdexcept>
+#include <vector>
+
+#include "tess/face_plan.h"
+#include "tess/row_kernel.h"
+
+namespace fdtess {
+
+// Whether a plan is one patch over the whole lattice, with no mask points.
+inline bool is_whole_patch(const FacePlan& plan) {
+  return plan.points.empty() && plan.patches.size() == 1 && plan.patches[0].i0 == 0 &&
+         plan.patches[0].j0 == 0 && plan.patches[0].size == plan.size;
+}
+
+class WholePatchEmitter {
+ public:
+  static constexpr int kMaxSamples = 1025;
+
+  explicit WholePatchEmitter(bool normals) : normals_(normals) {}
+
+  // Whether emit() takes the face of this plan.
+  static bool takes(const FacePlan& plan) { return is_whole_patch(plan) && plan.size < kMaxSamples; }
+
+  // Rows [row_begin, row_end) of `patch`, the whole-face patch of a plan that takes() takes, each handed to
+  // out.row(j, positions, normals) in order (samples 0 .. size; normals null without normals).
+  // Rows before row_begin are stepped through, not computed.
+  template <class Out>
+  void emit(const PlacedPatch& patch, int row_begin, int row_end, Out& out);
+
+ private:
+  // Runs the rows held in rows_[0 .. held) and hands them on.
+  template <class Out>
+  void flush(int first_row, int held, Out& out);
+
+  static constexpr std::size_t kStride = kMaxSamples + kRowKernelSlack;
+
+  bool normals_;
+  int length_ = 0;  // samples per row (size + 1)
+  std::vector<Vec3r> positions_, normal_rows_;  // 4 rows of kStride, allocated on first use
+  RowDifferences rows_[4];
+  RowStarts starts_;
+};
+
+template <class Out>
+void WholePatchEmitter::emit(const PlacedPatch& patch, int row_begin, int row_end, Out& out) {
+  const int n = patch.size;
+  if (n + 1 > kMaxSamples) throw std::logic_error("a row too long for the four-row buffer");
+  length_ = n + 1;
+  if (positions_.empty()) {
+    positions_.resize(4 * kStride);
+    if (normals_) normal_rows_.resize(4 * kStride);
+  }
+  start_patch_rows(patch.grid.data(), n, normals_, starts_);
+  int held = 0, first_held = row_begin;
+  for (int j = 0; j < row_end; ++j) {
+    if (j >= row_begin) {
+      rows_[held++] = starts_.d[0];
+      if (held == 4) {
+        flush(first_held, held, out);
+        held = 0;
+        first_held = j + 1;
+      }
+    }
+    if (j < n) step_rows(starts_, normals_);
+  }
+  flush(first_held, held, out);
+}
+
+template <class Out>
+void WholePatchEmitter::flush(int first_row, int held, Out& out) {
+  Vec3r* positions[4];
+  Vec3r* normals[4];
+  for (int r = 0; r < 4; ++r) {
+    positions[r] = positions_.data() + r * kStride;
+    normals[r] = normals_ ? normal_rows_.data() + r * kStride : nullptr;
+  }
+  if (held == 4) {
+    const RowDifferences* const rows[4] = {&rows_[0], &rows_[1], &rows_[2], &rows_[3]};
+    fd_four_rows(rows, length_, positions, normals_ ? normals : nullptr);
+  } else {
+    for (int r = 0; r < held; ++r) fd_row(rows_[r], 0, length_, positions[r], normals[r]);
+  }
+  for (int r = 0; r < held; ++r) out.row(first_row + r, positions[r], normals[r]);
+}
+
+}  // namespace fdtess
