@@ -233,6 +233,34 @@ TEST(FaceIndices, ARowIsWhatIndexGivesSampleBySample) {
     }
 }
 
+// Every lattice size from 1 (a row of one quad, no inner sample) to past the depths' 2^d, on
+// meshes with borders and holes, the whole mesh and a part that imports: the row formula
+// (rows 0, 1, 2 and N looked up, the rest extrapolated) gives index() at every sample.
+TEST(FaceIndices, EveryRowOfEveryLatticeSizeIsWhatIndexGives) {
+  const char* const meshes[] = {"data/cube.obj", "data/open_grid.obj", "data/tri_ngon.obj",
+                                "tests/data/holes/catmark_hole_test1.obj"};
+  for (const char* mesh : meshes) {
+    const ControlMesh control = load_mesh(mesh);
+    const Tessellator t(control, {1, BoundaryMode::kEdgeAndCorner, true});
+    const std::uint32_t faces = t.faces();
+    for (const int n : {1, 2, 3, 4, 5, 7, 9}) {
+      SCOPED_TRACE(std::string(mesh) + " size " + std::to_string(n));
+      for (const FaceRange part : {FaceRange{0, faces}, FaceRange{faces / 3, faces}}) {
+        const LatticeNumbering numbering(t.quad_mesh(), n, part);
+        for (std::uint32_t f = part.first; f < part.last; ++f) {
+          if (numbering.is_hole(f)) continue;
+          const LatticeNumbering::FaceIndices face(numbering, f);
+          for (int j = 0; j <= n; ++j) {
+            const LatticeNumbering::IndexRow row = face.row(j);
+            for (int i = 0; i <= n; ++i)
+              ASSERT_EQ(row.at(i, n), face.index(i, j)) << "face " << f << " (" << i << ", " << j << ")";
+          }
+        }
+      }
+    }
+  }
+}
+
 // A stream that keeps what it is given and holds extend() to the output's buffer, as the file
 // does; once it has `limit` bytes, the next call stops the writer (throws Full), so that the
 // first rows of a lattice too large to write can be checked.
@@ -327,6 +355,51 @@ TEST(PlyFaces, ARowLongerThanTheBufferIsWrittenWhole) {
       EXPECT_TRUE(out.bytes == expected);
       if (threads == 1) {
         EXPECT_GT(out.extends, kRows) << "a row in one piece";
+      }
+    }
+  }
+}
+
+// The face lists and triangle indices of whole lattices of every size from 1 to past the
+// vector groups of the encoders (a run of 0, 1, 2, 3, 4, 5 ... quads between a row's ends), on
+// every thread count: the bytes index() gives sample by sample.
+TEST(IndexPass, EveryLatticeSizeGivesTheBytesOfIndexSampleBySample) {
+  const char* const meshes[] = {"data/open_grid.obj", "tests/data/holes/catmark_hole_test1.obj"};
+  for (const char* mesh : meshes) {
+    const ControlMesh control = load_mesh(mesh);
+    const Tessellator t(control, {1, BoundaryMode::kEdgeAndCorner, true});
+    for (const int n : {1, 2, 3, 4, 5, 6, 7, 8, 11}) {
+      const LatticeNumbering numbering(t.quad_mesh(), n);
+      // Format 0, 1: PLY quads, triangles; 2, 4: 16- and 32-bit triangle indices.
+      for (const int format : {0, 1, 2, 4}) {
+        std::vector<unsigned char> expected;
+        const auto face = [&](std::initializer_list<std::uint64_t> corners) {
+          expected.push_back(static_cast<unsigned char>(corners.size()));
+          for (const std::uint64_t v : corners) put_le(expected, v, 4);
+        };
+        for (std::uint32_t f = 0; f < t.faces(); ++f) {
+          if (numbering.is_hole(f)) continue;
+          for_quads_of_rows(numbering, f, n, [&](std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t d) {
+            if (format == 0) {
+              face({a, b, c, d});
+            } else if (format == 1) {
+              face({a, b, c});
+              face({a, c, d});
+            } else {
+              for (const std::uint64_t v : {a, b, c, a, c, d}) put_le(expected, v, format);
+            }
+          });
+        }
+        for (const int threads : {1, 2}) {
+          SCOPED_TRACE(std::string(mesh) + " size " + std::to_string(n) + " format " + std::to_string(format) +
+                       ", " + std::to_string(threads) + " threads");
+          RecordingStream out(expected.size() + 1);
+          if (format < 2)
+            write_ply_faces(numbering, format == 1, out, nullptr, threads);
+          else
+            write_triangle_indices(numbering, format, out, nullptr, threads);
+          EXPECT_TRUE(out.bytes == expected);
+        }
       }
     }
   }

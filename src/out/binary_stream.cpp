@@ -1,8 +1,7 @@
 #include "out/binary_stream.h"
 
-#include <tbb/enumerable_thread_specific.h>
-
 #include <algorithm>
+#include <bit>
 #include <cstring>
 #include <stdexcept>
 
@@ -85,39 +84,96 @@ void BinaryVertexWriter::records(std::span<const FloatVertex> run, std::span<con
 
 namespace {
 
-// The two triangles of each of the n quads between two index rows, at p; returns the end.
+// The triangles (a, b, c), (a, c, d) of one quad at p, index by index.
 template <class Index>
-unsigned char* put_triangle_row(unsigned char* p, const std::uint64_t* below, const std::uint64_t* above, int n) {
-  for (int i = 0; i < n; ++i) {
-    const auto a = static_cast<Index>(below[i]), b = static_cast<Index>(below[i + 1]);
-    const auto c = static_cast<Index>(above[i + 1]), d = static_cast<Index>(above[i]);
-    for (const Index v : {a, b, c, a, c, d}) {
-      if constexpr (sizeof(Index) == 2)
-        store_le16(p, v);
-      else
-        store_le32(p, v);
-      p += sizeof(Index);
+unsigned char* put_triangles(unsigned char* p, const QuadCorners& q) {
+  for (const std::uint64_t v : {q.a, q.b, q.c, q.a, q.c, q.d}) {
+    if constexpr (sizeof(Index) == 2)
+      store_le16(p, static_cast<Index>(v));
+    else
+      store_le32(p, static_cast<Index>(v));
+    p += sizeof(Index);
+  }
+  return p;
+}
+
+// GCC and Clang generic vectors: 16 bytes of indices, one register.
+template <class Index>
+struct IndexVector;
+template <>
+struct IndexVector<std::uint16_t> {
+  typedef std::uint16_t type __attribute__((vector_size(16)));
+};
+template <>
+struct IndexVector<std::uint32_t> {
+  typedef std::uint32_t type __attribute__((vector_size(16)));
+};
+
+// The triangles of a run of quads (encode_quad_row's put_run). On a little-endian host, groups of quads
+// whose indices fill three vectors exactly (two quads of 32-bit indices, four of 16-bit) are
+// written as three stores, each vector stepping by a constant from one group to the next; the
+// rest quad by quad.
+template <class Index>
+unsigned char* put_triangle_run(unsigned char* p, QuadCorners q, std::uint64_t below_step, std::uint64_t above_step,
+                                int count) {
+  if constexpr (std::endian::native == std::endian::little) {
+    using Vector = typename IndexVector<Index>::type;
+    constexpr int kGroupQuads = 16 / (2 * sizeof(Index));
+    constexpr int kGroupLanes = 6 * kGroupQuads;  // = three vectors
+    if (count >= kGroupQuads) {
+      const std::uint64_t corner[6] = {q.a, q.b, q.c, q.a, q.c, q.d};
+      const std::uint64_t step[6] = {below_step, below_step, above_step, below_step, above_step, above_step};
+      Index lanes[kGroupLanes], steps[kGroupLanes];
+      for (int l = 0; l < kGroupLanes; ++l) {
+        lanes[l] = static_cast<Index>(corner[l % 6] + static_cast<std::uint64_t>(l / 6) * step[l % 6]);
+        steps[l] = static_cast<Index>(kGroupQuads * step[l % 6]);
+      }
+      // Three named vectors rather than an array, so that they stay in registers.
+      Vector v0, v1, v2, d0, d1, d2;
+      std::memcpy(&v0, lanes, 16);
+      std::memcpy(&v1, lanes + kGroupLanes / 3, 16);
+      std::memcpy(&v2, lanes + 2 * kGroupLanes / 3, 16);
+      std::memcpy(&d0, steps, 16);
+      std::memcpy(&d1, steps + kGroupLanes / 3, 16);
+      std::memcpy(&d2, steps + 2 * kGroupLanes / 3, 16);
+      const int groups = count / kGroupQuads;
+      for (int g = 0; g < groups; ++g) {
+        std::memcpy(p, &v0, 16);
+        std::memcpy(p + 16, &v1, 16);
+        std::memcpy(p + 32, &v2, 16);
+        v0 += d0;
+        v1 += d1;
+        v2 += d2;
+        p += 48;
+      }
+      const std::uint64_t done = static_cast<std::uint64_t>(groups) * kGroupQuads;
+      q = {q.a + done * below_step, q.b + done * below_step, q.c + done * above_step, q.d + done * above_step};
+      count -= groups * kGroupQuads;
     }
+  }
+  for (int k = 0; k < count; ++k) {
+    p = put_triangles<Index>(p, q);
+    q = {q.a + below_step, q.b + below_step, q.c + above_step, q.d + above_step};
   }
   return p;
 }
 
 // The pass on one thread, a row at a time straight into the stream (a row longer than the
 // output's buffer, not at the supported depths, in pieces).
-void write_quad_rows_serially(const LatticeNumbering& numbering, std::size_t quad_bytes,
-                              const QuadRowEncoder& encode_row, ByteStream& out,
-                              const std::function<bool()>& cancelled) {
+void write_quad_rows_serially(const LatticeNumbering& numbering, std::size_t quad_bytes, QuadRowEncoder encode_row,
+                              ByteStream& out, const std::function<bool()>& cancelled) {
   const int n = numbering.size();
-  std::vector<std::uint64_t> below(n + 1), above(n + 1);
   const FaceRange range = numbering.range();
   for (std::uint32_t f = range.first; f < range.last; ++f) {
     check_cancelled(cancelled);
-    for_each_index_row(numbering, f, 0, n, below, above, [&](const std::uint64_t* lo, const std::uint64_t* hi) {
-      extend_in_pieces(out, static_cast<std::size_t>(n), quad_bytes,
-                       [lo, hi, &encode_row](unsigned char* p, std::size_t begin, std::size_t end) {
-                         encode_row(p, lo + begin, hi + begin, static_cast<int>(end - begin));
+    for_each_index_row(numbering, f, 0, n,
+                       [&](const LatticeNumbering::IndexRow& below, const LatticeNumbering::IndexRow& above) {
+                         extend_in_pieces(out, static_cast<std::size_t>(n), quad_bytes,
+                                          [&](unsigned char* p, std::size_t begin, std::size_t end) {
+                                            encode_row(p, below, above, n, static_cast<int>(begin),
+                                                            static_cast<int>(end));
+                                          });
                        });
-    });
   }
 }
 
@@ -132,25 +188,18 @@ struct QuadBlock {
   int faces_begun = 0;
 };
 
-// A worker's index rows, rewritten for every row it encodes: kept per thread and allocated by
-// that thread, since in a block they would share cache lines with a block on the other core.
-struct IndexRowScratch {
-  std::vector<std::uint64_t> below, above;
-};
-
 // The pass on `threads` threads: blocks of about kBlockQuads quads are encoded in parallel and
 // written in order, so the bytes are those of the serial pass. Blocks of at most about 400 KiB
 // stay in a core's cache until written, and are large enough to be written without a copy
 // (OutputFile::kDirectBytes).
 void write_quad_rows_in_parallel(const LatticeNumbering& numbering, std::size_t quad_bytes,
-                                 const QuadRowEncoder& encode_row, ByteStream& out,
+                                 QuadRowEncoder encode_row, ByteStream& out,
                                  const std::function<bool()>& cancelled, int threads) {
   constexpr std::size_t kBlockQuads = std::size_t{1} << 14;
   const int n = numbering.size();
   const std::size_t rows_per_block = std::max<std::size_t>(1, kBlockQuads / static_cast<std::size_t>(n));
   std::uint32_t face = numbering.range().first;
   int row = 0;
-  tbb::enumerable_thread_specific<IndexRowScratch> scratch;
   ordered_pipeline<QuadBlock>(
       threads,
       [&](QuadBlock& block) {
@@ -176,16 +225,15 @@ void write_quad_rows_in_parallel(const LatticeNumbering& numbering, std::size_t 
         return !block.rows.empty() || block.faces_begun > 0;
       },
       [&](QuadBlock& block) {
-        IndexRowScratch& index_rows = scratch.local();
-        index_rows.below.resize(static_cast<std::size_t>(n) + 1);
-        index_rows.above.resize(static_cast<std::size_t>(n) + 1);
         std::size_t rows = 0;
         for (const QuadBlock::Rows& r : block.rows) rows += static_cast<std::size_t>(r.end - r.begin);
         block.bytes.resize(rows * static_cast<std::size_t>(n) * quad_bytes);
         unsigned char* p = block.bytes.data();
         for (const QuadBlock::Rows& r : block.rows)
-          for_each_index_row(numbering, r.face, r.begin, r.end, index_rows.below, index_rows.above,
-                             [&](const std::uint64_t* lo, const std::uint64_t* hi) { p = encode_row(p, lo, hi, n); });
+          for_each_index_row(numbering, r.face, r.begin, r.end,
+                             [&](const LatticeNumbering::IndexRow& below, const LatticeNumbering::IndexRow& above) {
+                               p = encode_row(p, below, above, n, 0, n);
+                             });
       },
       [&](QuadBlock& block) {
         for (int f = 0; f < block.faces_begun; ++f) check_cancelled(cancelled);
@@ -195,7 +243,7 @@ void write_quad_rows_in_parallel(const LatticeNumbering& numbering, std::size_t 
 
 }  // namespace
 
-void write_quad_rows(const LatticeNumbering& numbering, std::size_t quad_bytes, const QuadRowEncoder& encode_row,
+void write_quad_rows(const LatticeNumbering& numbering, std::size_t quad_bytes, QuadRowEncoder encode_row,
                      ByteStream& out, const std::function<bool()>& cancelled, int threads) {
   if (threads > 1)
     write_quad_rows_in_parallel(numbering, quad_bytes, encode_row, out, cancelled, threads);
@@ -207,9 +255,9 @@ void write_triangle_indices(const LatticeNumbering& numbering, int index_bytes, 
                             const std::function<bool()>& cancelled, int threads) {
   const std::size_t quad_bytes = std::size_t{6} * static_cast<std::size_t>(index_bytes);
   if (index_bytes == 2)
-    write_quad_rows(numbering, quad_bytes, put_triangle_row<std::uint16_t>, out, cancelled, threads);
+    write_quad_rows(numbering, quad_bytes, encode_quad_row<put_triangle_run<std::uint16_t>>, out, cancelled, threads);
   else
-    write_quad_rows(numbering, quad_bytes, put_triangle_row<std::uint32_t>, out, cancelled, threads);
+    write_quad_rows(numbering, quad_bytes, encode_quad_row<put_triangle_run<std::uint32_t>>, out, cancelled, threads);
 }
 
 }  // namespace fdtess

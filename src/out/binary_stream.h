@@ -92,15 +92,45 @@ class BinaryVertexWriter final : public VertexWriter {
   bool uvs_;
 };
 
-// Encodes the `n` lattice quads between index rows below[0..n] and above[0..n] at p, a fixed
-// number of bytes each; returns the end. Called on any thread.
-using QuadRowEncoder = std::function<unsigned char*(unsigned char* p, const std::uint64_t* below,
-                                                    const std::uint64_t* above, int n)>;
+// The corners of lattice quad (i, j) as the index pass writes them: the indices of samples
+// a = (i, j), b = (i + 1, j), c = (i + 1, j + 1), d = (i, j + 1), counter-clockwise like the face.
+struct QuadCorners {
+  std::uint64_t a, b, c, d;
+};
+
+// Encodes quads [begin, end) of a row of n lattice quads, between index rows `below` and
+// `above`, at p, a fixed number of bytes each; returns the end. Called on any thread.
+using QuadRowEncoder = unsigned char* (*)(unsigned char* p, const LatticeNumbering::IndexRow& below,
+                                          const LatticeNumbering::IndexRow& above, int n, int begin, int end);
+
+// A QuadRowEncoder made of put_run(p, q, below_step, above_step, count), which encodes `count`
+// quads at p and returns the end: the first with corners q, each next one with a and b greater
+// by below_step and c and d by above_step (modulo 2^64). A row is three such runs: its first
+// and its last quad, which touch the row's ends, each alone, and the quads between, which step
+// evenly. put_run is inlined into each, so that a quad alone costs no loop.
+template <auto put_run>
+unsigned char* encode_quad_row(unsigned char* p, const LatticeNumbering::IndexRow& below,
+                               const LatticeNumbering::IndexRow& above, int n, int begin, int end) {
+  const std::uint64_t lo = below.step, hi = above.step;
+  if (n == 1) return begin < end ? put_run(p, {below.start, below.end, above.end, above.start}, lo, hi, 1) : p;
+  if (begin == 0) p = put_run(p, {below.start, below.inner, above.inner, above.start}, lo, hi, 1);
+  const int run_begin = std::max(begin, 1), run_end = std::min(end, n - 1);
+  if (run_begin < run_end) {
+    const auto i = static_cast<std::uint64_t>(run_begin - 1);
+    const std::uint64_t a = below.inner + i * lo, d = above.inner + i * hi;
+    p = put_run(p, {a, a + lo, d + hi, d}, lo, hi, run_end - run_begin);
+  }
+  if (end == n) {
+    const auto i = static_cast<std::uint64_t>(n - 2);
+    p = put_run(p, {below.inner + i * lo, below.end, above.end, above.inner + i * hi}, lo, hi, 1);
+  }
+  return p;
+}
 
 // The lattice quads of the numbering's range, a row at a time as encode_row puts them,
 // quad_bytes each: the index passes of every binary format. With threads > 1, blocks of rows
 // are encoded in parallel and written in order: the same bytes.
-void write_quad_rows(const LatticeNumbering& numbering, std::size_t quad_bytes, const QuadRowEncoder& encode_row,
+void write_quad_rows(const LatticeNumbering& numbering, std::size_t quad_bytes, QuadRowEncoder encode_row,
                      ByteStream& out, const std::function<bool()>& cancelled, int threads);
 
 // The index pass: the two counter-clockwise triangles (a, b, c), (a, c, d) of every lattice

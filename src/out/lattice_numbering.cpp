@@ -183,6 +183,14 @@ LatticeNumbering::FaceIndices::FaceIndices(const LatticeNumbering& numbering, st
       edge_[k] = {owner, numbering.edge_number(owner, opposite), true};
     }
   }
+  first_row_ = looked_up_row(0);
+  last_row_ = looked_up_row(n);
+  if (n > 1) inner_row_ = looked_up_row(1);
+  if (n > 2) {
+    const IndexRow next = looked_up_row(2);
+    inner_row_step_ = {next.start - inner_row_.start, next.inner - inner_row_.inner, next.step - inner_row_.step,
+                       next.end - inner_row_.end};
+  }
 }
 
 std::uint64_t LatticeNumbering::FaceIndices::edge_index(int k, int t) const {
@@ -202,18 +210,22 @@ std::uint64_t LatticeNumbering::FaceIndices::index(int i, int j) const {
   return corner_[j == 0 ? (i == 0 ? 0 : 1) : (i == 0 ? 3 : 2)];
 }
 
+LatticeNumbering::IndexRow LatticeNumbering::FaceIndices::looked_up_row(int j) const {
+  const int n = numbering_.n_;
+  IndexRow row;
+  row.start = index(0, j);
+  row.end = index(n, j);
+  if (n > 1) row.inner = index(1, j);
+  if (n > 2) row.step = index(2, j) - row.inner;
+  return row;
+}
+
 void LatticeNumbering::FaceIndices::row(int j, std::uint64_t* out) const {
   const int n = numbering_.n_;
-  out[0] = index(0, j);
-  out[n] = index(n, j);
-  if (n < 2) return;
-  // The inner samples of a row are an arithmetic sequence: inside the face one after the
-  // other; on the face's first or last row they lie on an edge, which runs along a row of its
-  // owner (step +1 or -1) or along a column (step: the owner's samples per inner row, either
-  // way). Two are looked up; unsigned arithmetic wraps correctly for a falling sequence.
-  const std::uint64_t first = index(1, j);
-  const std::uint64_t step = n > 2 ? index(2, j) - first : 0;
-  for (int i = 1; i < n; ++i) out[i] = first + static_cast<std::uint64_t>(i - 1) * step;
+  const IndexRow r = row(j);
+  out[0] = r.start;
+  for (int i = 1; i < n; ++i) out[i] = r.inner + static_cast<std::uint64_t>(i - 1) * r.step;
+  out[n] = r.end;
 }
 
 std::vector<FaceRange> split_faces(

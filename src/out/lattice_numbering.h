@@ -86,17 +86,36 @@ class LatticeNumbering {
   };
   const std::vector<Import>& imports() const { return imports_; }
 
+  // The indices of one lattice row, i = 0..N, as four numbers. The inner samples of a row
+  // (0 < i < N) are an arithmetic sequence: inside the face they are numbered one after the
+  // other; on the face's first or last row they lie on an edge, which runs along a row of its
+  // owner (step +1 or -1) or along a column (step: the owner's samples per inner row, either
+  // way). Unsigned arithmetic wraps correctly for a falling sequence.
+  struct IndexRow {
+    std::uint64_t start = 0;  // i = 0
+    std::uint64_t inner = 0;  // i = 1, when N > 1
+    std::uint64_t step = 0;   // from inner sample i to i + 1
+    std::uint64_t end = 0;    // i = N
+    std::uint64_t at(int i, int n) const {
+      return i == 0 ? start : i == n ? end : inner + static_cast<std::uint64_t>(i - 1) * step;
+    }
+  };
+
   // The indices of one face's lattice, for the index buffer: index(i, j) for any sample of a
   // face in the range, shared or not, in O(1) after an O(1) setup per face.
   class FaceIndices {
    public:
     FaceIndices(const LatticeNumbering& numbering, std::uint32_t f);
     std::uint64_t index(int i, int j) const;
-    // index(i, j) for i = 0..N into out[0..N]: inside the face a row's samples are numbered
-    // one after the other, so only its two ends and its first inner sample are looked up.
+    // Row j's indices (index(i, j) for i = 0..N) in O(1), without a lookup: the setup looked up
+    // rows 0, 1, 2 and N, and every field of an IndexRow is affine in j for 0 < j < N (each
+    // element's samples step evenly along the owner's rows and columns).
+    IndexRow row(int j) const;
+    // The same row written out, index(i, j) into out[0..N].
     void row(int j, std::uint64_t* out) const;
 
    private:
+    IndexRow looked_up_row(int j) const;  // row(j) from index(), sample by sample
     struct EdgeRef {       // where the samples inside edge k live
       std::uint32_t face;  // the face that owns them
       int edge;            // as that face's edge number
@@ -107,6 +126,8 @@ class LatticeNumbering {
     std::uint32_t face_;
     std::uint64_t corner_[4] = {};
     EdgeRef edge_[4] = {};
+    IndexRow first_row_, last_row_;       // j = 0 and j = N
+    IndexRow inner_row_, inner_row_step_;  // j = 1, and the change from j to j + 1 for 0 < j < N
   };
 
  private:
@@ -131,6 +152,15 @@ class LatticeNumbering {
   std::uint64_t prefix_ = 0;                 // samples imported
   std::uint64_t emitted_faces_ = 0;          // faces of the range that are not holes
 };
+
+inline LatticeNumbering::IndexRow LatticeNumbering::FaceIndices::row(int j) const {
+  if (j == 0) return first_row_;
+  if (j == numbering_.n_) return last_row_;
+  const auto rows = static_cast<std::uint64_t>(j - 1);
+  const IndexRow& a = inner_row_;
+  const IndexRow& d = inner_row_step_;
+  return {a.start + rows * d.start, a.inner + rows * d.inner, a.step + rows * d.step, a.end + rows * d.end};
+}
 
 template <class Run>
 void LatticeNumbering::RowShare::for_each_run(int n, int begin, int end, Run&& run) const {

@@ -1,5 +1,7 @@
 #include "out/ply_writer.h"
 
+#include <bit>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -43,6 +45,74 @@ unsigned char* put_face(unsigned char* p, std::initializer_list<std::uint64_t> c
   return p;
 }
 
+constexpr std::size_t kQuadFaceBytes = 1 + 4 * 4, kTriangleFacesBytes = 2 * (1 + 3 * 4);
+
+// GCC and Clang generic vectors: four indices, one register.
+typedef std::uint32_t Indices4 __attribute__((vector_size(16)));
+
+// A run of quads as quad faces (encode_quad_row's put_run). On a little-endian host each face is its count
+// and one 16-byte store of its corners, which step by a constant vector from face to face.
+unsigned char* put_quad_faces(unsigned char* p, QuadCorners q, std::uint64_t below_step, std::uint64_t above_step,
+                              int count) {
+  if constexpr (std::endian::native == std::endian::little) {
+    const auto lo = static_cast<std::uint32_t>(below_step), hi = static_cast<std::uint32_t>(above_step);
+    Indices4 corners = {static_cast<std::uint32_t>(q.a), static_cast<std::uint32_t>(q.b),
+                        static_cast<std::uint32_t>(q.c), static_cast<std::uint32_t>(q.d)};
+    const Indices4 step = {lo, lo, hi, hi};
+#pragma GCC unroll 4
+    for (int k = 0; k < count; ++k) {
+      p[0] = 4;
+      std::memcpy(p + 1, &corners, sizeof corners);
+      corners += step;
+      p += kQuadFaceBytes;
+    }
+    return p;
+  }
+  for (int k = 0; k < count; ++k) {
+    p = put_face(p, {q.a, q.b, q.c, q.d});
+    q = {q.a + below_step, q.b + below_step, q.c + above_step, q.d + above_step};
+  }
+  return p;
+}
+
+// A run of quads as two triangle faces each, (a, b, c) and (a, c, d) (encode_quad_row's put_run). On a
+// little-endian host each face is its count and a 16-byte store of its corners whose last lane
+// spills into the next face, overwritten when that face is written; the run's last quad has
+// exact stores.
+unsigned char* put_triangle_faces(unsigned char* p, QuadCorners q, std::uint64_t below_step,
+                                  std::uint64_t above_step, int count) {
+  if constexpr (std::endian::native == std::endian::little) {
+    const auto lo = static_cast<std::uint32_t>(below_step), hi = static_cast<std::uint32_t>(above_step);
+    const auto a = static_cast<std::uint32_t>(q.a), b = static_cast<std::uint32_t>(q.b);
+    const auto c = static_cast<std::uint32_t>(q.c), d = static_cast<std::uint32_t>(q.d);
+    Indices4 first = {a, b, c, 0}, second = {a, c, d, 0};
+    const Indices4 first_step = {lo, lo, hi, 0}, second_step = {lo, hi, hi, 0};
+    for (int k = 0; k + 1 < count; ++k) {
+      p[0] = 3;
+      std::memcpy(p + 1, &first, sizeof first);
+      p[13] = 3;
+      std::memcpy(p + 14, &second, sizeof second);
+      first += first_step;
+      second += second_step;
+      p += kTriangleFacesBytes;
+    }
+    if (count > 0) {
+      p[0] = 3;
+      std::memcpy(p + 1, &first, 12);
+      p[13] = 3;
+      std::memcpy(p + 14, &second, 12);
+      p += kTriangleFacesBytes;
+    }
+    return p;
+  }
+  for (int k = 0; k < count; ++k) {
+    p = put_face(p, {q.a, q.b, q.c});
+    p = put_face(p, {q.a, q.c, q.d});
+    q = {q.a + below_step, q.b + below_step, q.c + above_step, q.d + above_step};
+  }
+  return p;
+}
+
 std::string ply_header(std::uint64_t vertices, std::uint64_t faces, bool uvs) {
   return std::string("ply\nformat binary_little_endian 1.0\ncomment fdtess ") + kVersion +
          "\nelement vertex " + std::to_string(vertices) +
@@ -57,22 +127,10 @@ std::string ply_header(std::uint64_t vertices, std::uint64_t faces, bool uvs) {
 
 void write_ply_faces(const LatticeNumbering& numbering, bool triangles, ByteStream& out,
                      const std::function<bool()>& cancelled, int threads) {
-  // One loop per face layout: tested per quad, the choice keeps the stores apart.
-  const auto put_quads = [](unsigned char* p, const std::uint64_t* lo, const std::uint64_t* hi, int n) {
-    for (int i = 0; i < n; ++i) p = put_face(p, {lo[i], lo[i + 1], hi[i + 1], hi[i]});
-    return p;
-  };
-  const auto put_triangles = [](unsigned char* p, const std::uint64_t* lo, const std::uint64_t* hi, int n) {
-    for (int i = 0; i < n; ++i) {
-      p = put_face(p, {lo[i], lo[i + 1], hi[i + 1]});
-      p = put_face(p, {lo[i], hi[i + 1], hi[i]});
-    }
-    return p;
-  };
   if (triangles)
-    write_quad_rows(numbering, 2 * (1 + 3 * 4), put_triangles, out, cancelled, threads);
+    write_quad_rows(numbering, kTriangleFacesBytes, encode_quad_row<put_triangle_faces>, out, cancelled, threads);
   else
-    write_quad_rows(numbering, 1 + 4 * 4, put_quads, out, cancelled, threads);
+    write_quad_rows(numbering, kQuadFaceBytes, encode_quad_row<put_quad_faces>, out, cancelled, threads);
 }
 
 WriteResult write_ply(const Tessellator& tessellator, const WriteOptions& options) {

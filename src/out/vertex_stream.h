@@ -125,20 +125,18 @@ std::uint64_t run_vertex_pass(const Tessellator& tessellator, const LatticeNumbe
                               VertexWriter& out, const std::function<bool()>& cancelled);
 
 // Calls row(below, above) for each row j in [row_begin, row_end) of `face` (none for a hole):
-// below[0..N] and above[0..N] are the indices of lattice rows j and j + 1, relative to the
-// numbering. `below` and `above` are scratch rows of numbering.size() + 1 entries. The unit the
-// index writers encode: a row of quads at a time, without a call per quad.
+// below and above are the IndexRows of lattice rows j and j + 1, relative to the numbering. The
+// unit the index writers encode: a row of quads at a time, without a lookup per sample.
 template <class Row>
-void for_each_index_row(const LatticeNumbering& numbering, std::uint32_t face, int row_begin,
-                        int row_end, std::vector<std::uint64_t>& below,
-                        std::vector<std::uint64_t>& above, Row&& row) {
+void for_each_index_row(const LatticeNumbering& numbering, std::uint32_t face, int row_begin, int row_end,
+                        Row&& row) {
   if (numbering.is_hole(face)) return;  // a hole has no quads
   const LatticeNumbering::FaceIndices indices(numbering, face);
-  indices.row(row_begin, below.data());
+  LatticeNumbering::IndexRow below = indices.row(row_begin);
   for (int j = row_begin; j < row_end; ++j) {
-    indices.row(j + 1, above.data());
-    row(static_cast<const std::uint64_t*>(below.data()), static_cast<const std::uint64_t*>(above.data()));
-    below.swap(above);
+    const LatticeNumbering::IndexRow above = indices.row(j + 1);
+    row(static_cast<const LatticeNumbering::IndexRow&>(below), above);
+    below = above;
   }
 }
 
@@ -153,9 +151,14 @@ void for_each_quad(const LatticeNumbering& numbering, const std::function<bool()
   const FaceRange range = numbering.range();
   for (std::uint32_t f = range.first; f < range.last; ++f) {
     check_cancelled(cancelled);
-    for_each_index_row(numbering, f, 0, n, below, above, [&](const std::uint64_t* lo, const std::uint64_t* hi) {
-      for (int i = 0; i < n; ++i) quad(lo[i], lo[i + 1], hi[i + 1], hi[i]);
-    });
+    if (numbering.is_hole(f)) continue;  // a hole has no quads
+    const LatticeNumbering::FaceIndices indices(numbering, f);
+    indices.row(0, below.data());
+    for (int j = 0; j < n; ++j) {
+      indices.row(j + 1, above.data());
+      for (int i = 0; i < n; ++i) quad(below[i], below[i + 1], above[i + 1], above[i]);
+      below.swap(above);
+    }
   }
 }
 
