@@ -137,6 +137,7 @@ unsigned char* put_triangle_run(unsigned char* p, QuadCorners q, std::uint64_t b
       std::memcpy(&d1, steps + kGroupLanes / 3, 16);
       std::memcpy(&d2, steps + 2 * kGroupLanes / 3, 16);
       const int groups = count / kGroupQuads;
+#pragma GCC unroll 2
       for (int g = 0; g < groups; ++g) {
         std::memcpy(p, &v0, 16);
         std::memcpy(p + 16, &v1, 16);
