@@ -132,7 +132,8 @@ TEST(FourRowKernel, GivesFdRowsBitsInEveryLane) {
         fd_row(rows[r], 0, count, p1[r].data(), with_normals ? n1[r].data() : nullptr);
       }
       const RowDifferences* const starts[4] = {&rows[0], &rows[1], &rows[2], &rows[3]};
-      fd_four_rows(starts, count, positions, with_normals ? normals : nullptr);
+      EXPECT_FALSE(fd_four_rows(starts, count, positions, with_normals ? normals : nullptr))
+          << "row 3 has no normal at all, and without normals nothing is promised";
       for (int r = 0; r < 4; ++r) {
         int position_mismatches = 0, normal_mismatches = 0;
         for (int k = 0; k < count; ++k) {
@@ -150,6 +151,41 @@ TEST(FourRowKernel, GivesFdRowsBitsInEveryLane) {
       }
     }
   }
+}
+
+// fd_four_rows promises unit normals (SampleSpan::unit_normals) exactly when every length was
+// positive and finite.
+TEST(FourRowKernel, PromisesUnitNormalsOnlyWhenEveryLengthIsPositiveAndFinite) {
+  std::mt19937 rng(31);
+  RowDifferences rows[4] = {random_start(rng), random_start(rng), random_start(rng), random_start(rng)};
+  const RowDifferences* const starts[4] = {&rows[0], &rows[1], &rows[2], &rows[3]};
+  constexpr int kCount = 17;
+  std::vector<Vec3r> p[4], n[4];
+  Vec3r* positions[4];
+  Vec3r* normals[4];
+  for (int r = 0; r < 4; ++r) {
+    p[r].resize(kCount + kRowKernelSlack);
+    n[r].resize(kCount + kRowKernelSlack);
+    positions[r] = p[r].data();
+    normals[r] = n[r].data();
+  }
+  EXPECT_TRUE(fd_four_rows(starts, kCount, positions, normals)) << "random tangents";
+  // One parallel sample in one row.
+  RowDifferences parallel = rows[2];
+  parallel.du[0] = {1, 0, 0, 0};
+  parallel.du[1] = parallel.du[2] = {};
+  parallel.dv[0] = {0, -9, 0, 0};
+  parallel.dv[1] = {0, 1, 0, 0};
+  parallel.dv[2] = parallel.dv[3] = {};
+  const RowDifferences* const with_parallel[4] = {&rows[0], &rows[1], &parallel, &rows[3]};
+  EXPECT_FALSE(fd_four_rows(with_parallel, kCount, positions, normals)) << "a zero normal at sample 9";
+  EXPECT_TRUE(fd_four_rows(with_parallel, 9, positions, normals)) << "the samples before it";
+  // Tangents so long that the squared length overflows: the normal is not unit.
+  RowDifferences huge = rows[1];
+  huge.du[0] = {1e160, 0, 0, 0};
+  huge.dv[0] = {0, 1e160, 0, 0};
+  const RowDifferences* const with_huge[4] = {&huge, &rows[1], &rows[2], &rows[3]};
+  EXPECT_FALSE(fd_four_rows(with_huge, 1, positions, normals)) << "an infinite length";
 }
 
 TEST(FourRowKernel, WritesNothingPastItsSlack) {
@@ -237,8 +273,11 @@ struct RowRecorder {
   std::vector<Vec3r> positions, normals;
   std::vector<int> rows;
   explicit RowRecorder(int n) : length(n + 1), positions(length * length), normals(positions.size()) {}
-  void row(int j, const Vec3r* p, const Vec3r* n) {
+  void row(int j, const Vec3r* p, const Vec3r* n, bool unit_normals) {
     rows.push_back(j);
+    if (unit_normals) {
+      for (int k = 0; k < length; ++k) EXPECT_GT(dot(n[k], n[k]), 0.5) << "row " << j << " promised unit normals";
+    }
     std::copy(p, p + length, positions.begin() + j * length);
     if (n) std::copy(n, n + length, normals.begin() + j * length);
   }

@@ -75,6 +75,32 @@ TEST(FloatVertices, GiveTheBitsOfFloatVertexForEveryKindOfSpan) {
       }
 }
 
+TEST(FloatVertices, GiveTheSameBitsWhenTheSpanPromisesUnitNormals) {
+  std::vector<Vec3r> positions, normals;
+  for (int k = 0; k < 21; ++k) {
+    positions.push_back({0.3 * k, -1.0 / (k + 1), 7.0});
+    const double a = 0.4 * k;
+    normals.push_back({std::cos(a) * 0.6, std::sin(a) * 0.6, k % 2 ? 0.8 : -0.8});
+  }
+  normals[5] = {0, 0, 1};
+  normals[6] = {-1, 0, 0};
+  for (const bool uvs : {false, true}) {
+    std::vector<Vec2r> uv(positions.size(), Vec2r{0.25, 0.75});
+    SampleSpan s;
+    s.count = static_cast<int>(positions.size());
+    s.positions = positions.data();
+    s.normals = normals.data();
+    s.uvs = uvs ? uv.data() : nullptr;
+    s.unit_normals = true;
+    for (int k0 = 0; k0 < 4; ++k0) {
+      std::vector<FloatVertex> fast(s.count - k0);
+      float_vertices(s, k0, s.count, UvOrigin::kTop, fast.data());
+      for (int k = k0; k < s.count; ++k)
+        ASSERT_TRUE(same_bits(fast[k - k0], float_vertex(s, k, UvOrigin::kTop))) << "sample " << k;
+    }
+  }
+}
+
 TEST(VertexRecords, AreEachVertexStoredByStoreVertexLeForEveryRunLength) {
   std::vector<FloatVertex> run;
   for (int k = 0; k < 19; ++k)
@@ -305,6 +331,33 @@ class RecordingStream final : public ByteStream {
   }
   std::size_t limit_;
 };
+
+// The vertex writer's one pass (records and bounds from one load of each vertex) against its
+// two: the records encode_vertex_records gives and the bounds Bounds::add gives, for runs of
+// every length, added to bounds that already hold earlier vertices.
+TEST(BinaryVertexWriter, WritesTheRecordsAndBoundsOfItsPartsForEveryRunLength) {
+  std::vector<FloatVertex> run;
+  for (int k = 0; k < 23; ++k)
+    run.push_back({{float(k % 7) - 3, 0.25f * k, -float(k * k)}, {0.6f, 0, 0.8f}, {float(k % 4), -float(k % 3)}});
+  for (const bool uvs : {false, true})
+    for (std::size_t count = 1; count <= run.size(); ++count) {
+      const std::span<const FloatVertex> part = std::span<const FloatVertex>(run).first(count);
+      RecordingStream stream(SIZE_MAX);
+      BinaryVertexWriter writer(&stream, uvs);
+      writer.bounds.add(std::span<const FloatVertex>(run).last(2));  // earlier vertices
+      writer.vertices(part);
+      std::vector<unsigned char> records(count * vertex_bytes(uvs));
+      encode_vertex_records(part, uvs, records.data());
+      Bounds expected;
+      expected.add(std::span<const FloatVertex>(run).last(2));
+      expected.add(part);
+      EXPECT_EQ(stream.bytes, records) << count << " vertices" << (uvs ? " with uvs" : "");
+      EXPECT_EQ(writer.bounds.min, expected.min) << count;
+      EXPECT_EQ(writer.bounds.max, expected.max) << count;
+      EXPECT_EQ(writer.bounds.uv_min, expected.uv_min) << count;
+      EXPECT_EQ(writer.bounds.uv_max, expected.uv_max) << count;
+    }
+}
 
 // The low `size` bytes of v, little-endian.
 void put_le(std::vector<unsigned char>& out, std::uint64_t v, int size) {

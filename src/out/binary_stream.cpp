@@ -69,6 +69,39 @@ __attribute__((target("avx2"))) void encode_records_by_overlap(std::span<const F
                         _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&run[k])));
   store_vertex_le(p + last * kVertexBytes, run[last], false);
 }
+
+// encode_records_by_overlap and Bounds::add in one pass over the run: each vertex loaded once,
+// its min, max and record from the one load. The same min and max as add_to_bounds
+// (vertex_stream.cpp): minps gives (v < lo ? v : lo), maxps (v > hi ? v : hi).
+__attribute__((target("avx2"))) void encode_records_and_bounds(std::span<const FloatVertex> run, unsigned char* p,
+                                                               Bounds& bounds) {
+  __m256 lo = _mm256_setr_ps(bounds.min[0], bounds.min[1], bounds.min[2], 0, 0, 0, bounds.uv_min[0], bounds.uv_min[1]);
+  __m256 hi = _mm256_setr_ps(bounds.max[0], bounds.max[1], bounds.max[2], 0, 0, 0, bounds.uv_max[0], bounds.uv_max[1]);
+  const FloatVertex* vertex = run.data();
+  const FloatVertex* const last = vertex + run.size() - 1;
+#pragma GCC unroll 4
+  for (; vertex != last; ++vertex, p += kVertexBytes) {
+    const __m256 v = _mm256_loadu_ps(reinterpret_cast<const float*>(vertex));
+    lo = _mm256_min_ps(v, lo);
+    hi = _mm256_max_ps(v, hi);
+    _mm256_storeu_ps(reinterpret_cast<float*>(p), v);
+  }
+  const __m256 v = _mm256_loadu_ps(reinterpret_cast<const float*>(last));
+  lo = _mm256_min_ps(v, lo);
+  hi = _mm256_max_ps(v, hi);
+  store_vertex_le(p, *last, false);
+  alignas(32) float l[8], h[8];
+  _mm256_store_ps(l, lo);
+  _mm256_store_ps(h, hi);
+  for (int a = 0; a < 3; ++a) {
+    bounds.min[a] = l[a];
+    bounds.max[a] = h[a];
+  }
+  for (int a = 0; a < 2; ++a) {
+    bounds.uv_min[a] = l[6 + a];
+    bounds.uv_max[a] = h[6 + a];
+  }
+}
 #endif
 
 }  // namespace
@@ -100,6 +133,16 @@ void write_vertex_records(ByteStream& out, std::span<const FloatVertex> run, boo
 }
 
 void BinaryVertexWriter::vertices(std::span<const FloatVertex> run) {
+#if FDTESS_X86_SIMD
+  if (out_ && !uvs_ && has_avx2()) {
+    Bounds& b = bounds;
+    // Captured by value: the byte stores may alias anything read through a reference.
+    extend_in_pieces(*out_, run.size(), kVertexBytes, [run, &b](unsigned char* p, std::size_t begin, std::size_t end) {
+      encode_records_and_bounds(run.subspan(begin, end - begin), p, b);
+    });
+    return;
+  }
+#endif
   bounds.add(run);
   if (out_) write_vertex_records(*out_, run, uvs_);
 }

@@ -99,8 +99,9 @@ FDTESS_AVX2 void four_uvs(const Vec2r* uv, bool flip, __m128 out[2]) {
 
 // convert_each's records, four samples per step (the last one to three by convert_each).
 // Where a rounded normal's three floats are all zero, either sign, one test (vptest) puts +Z
-// in its place, as is_zero does.
-template <bool kNormals, bool kUvs>
+// in its place, as is_zero does; with kTestNormals false (the span's unit_normals promise: no
+// normal is zero, and a unit normal never rounds to zero) there is none to test.
+template <bool kNormals, bool kUvs, bool kTestNormals = kNormals>
 __attribute__((target("avx2"))) void convert_by_four(const SampleSpan& s, int k0, int k1, UvOrigin origin,
                                                      FloatVertex* out) {
   const Vec3r* positions = s.positions;
@@ -122,7 +123,7 @@ __attribute__((target("avx2"))) void convert_by_four(const SampleSpan& s, int k0
       _mm_storeu_si128(reinterpret_cast<__m128i*>(bytes), p[i]);
       _mm_storeu_si128(normal_slot, n[i]);
       // Stored over, not selected before: a select costs a register copy per sample.
-      if (kNormals && _mm_testz_si128(n[i], magnitude_bits)) _mm_storeu_si128(normal_slot, up);
+      if (kTestNormals && _mm_testz_si128(n[i], magnitude_bits)) _mm_storeu_si128(normal_slot, up);
       auto* uv_slot = reinterpret_cast<__m64*>(bytes + 24);
       if (i % 2 == 0)
         _mm_storel_pi(uv_slot, uv[i / 2]);
@@ -138,7 +139,10 @@ __attribute__((target("avx2"))) void convert_by_four(const SampleSpan& s, int k0
 template <bool kNormals, bool kUvs>
 void convert(const SampleSpan& s, int k0, int k1, UvOrigin origin, FloatVertex* out) {
 #if FDTESS_X86_SIMD
-  if (has_avx2()) return convert_by_four<kNormals, kUvs>(s, k0, k1, origin, out);
+  if (has_avx2()) {
+    if (kNormals && s.unit_normals) return convert_by_four<kNormals, kUvs, false>(s, k0, k1, origin, out);
+    return convert_by_four<kNormals, kUvs>(s, k0, k1, origin, out);
+  }
 #endif
   convert_each<kNormals, kUvs>(s, k0, k1, origin, out);
 }

@@ -55,8 +55,10 @@ FDTESS_INLINE void step(Across& a, const Across& b) {
 // fd_row's normal of each lane: cross(du, dv) with util/vec3.h's products and differences,
 // the squared length summed x, y, z, and the cross product times the reciprocal of the
 // length, or zero where the length is not positive (fd_row's one-sample-at-a-time path gives
-// the same values there).
-FDTESS_INLINE void store_normals(const Across& u, const Across& v, Vec3r* const* normals, int k) {
+// the same values there). Adds len times its reciprocal to `check`: about 1 where the length
+// is positive and finite, NaN where it is zero, infinite or NaN (0 * inf, inf * 0), which
+// stays NaN.
+FDTESS_INLINE void store_normals(const Across& u, const Across& v, Vec3r* const* normals, int k, V4& check) {
   const V4 x = u.y * v.z - u.z * v.y;
   const V4 y = u.z * v.x - u.x * v.z;
   const V4 z = u.x * v.y - u.y * v.x;
@@ -65,6 +67,7 @@ FDTESS_INLINE void store_normals(const Across& u, const Across& v, Vec3r* const*
                     __builtin_sqrt(squared[3])};
   const V4 inv = 1.0 / len;
   const I4 positive = len > 0;
+  check += len * inv;
   scatter(V4(I4(x * inv) & positive), V4(I4(y * inv) & positive), V4(I4(z * inv) & positive), normals, k);
 }
 
@@ -93,7 +96,7 @@ FDTESS_INLINE void positions_of(const RowDifferences* const rows[4], int count, 
   }
 }
 
-FDTESS_INLINE void normals_of(const RowDifferences* const rows[4], int count, Vec3r* const out[4]) {
+FDTESS_INLINE bool normals_of(const RowDifferences* const rows[4], int count, Vec3r* const out[4]) {
   Across u = gather(rows, &RowDifferences::du, 0), u1 = gather(rows, &RowDifferences::du, 1);
   const Across u2 = gather(rows, &RowDifferences::du, 2);
   Across v = gather(rows, &RowDifferences::dv, 0), v1 = gather(rows, &RowDifferences::dv, 1);
@@ -101,6 +104,7 @@ FDTESS_INLINE void normals_of(const RowDifferences* const rows[4], int count, Ve
   const Across v3 = gather(rows, &RowDifferences::dv, 3);
   const Outputs o(out);
   Across du[kTangentBlock];
+  V4 check = {0, 0, 0, 0};
   for (int first = 0; first < count; first += kTangentBlock) {
     const int m = count - first < kTangentBlock ? count - first : kTangentBlock;
     for (int k = 0; k < m; ++k) {
@@ -109,21 +113,25 @@ FDTESS_INLINE void normals_of(const RowDifferences* const rows[4], int count, Ve
       step(u1, u2);
     }
     for (int k = 0; k < m; ++k) {
-      store_normals(du[k], v, o.row, first + k);
+      store_normals(du[k], v, o.row, first + k, check);
       step(v, v1);
       step(v1, v2);
       step(v2, v3);
     }
   }
+  // Each lane sums at most count values near 1: finite unless one was NaN (or overflowed: a
+  // length so small that its reciprocal is infinite, whose normal is not unit either).
+  const double inf = __builtin_inf();
+  return check[0] < inf && check[1] < inf && check[2] < inf && check[3] < inf;
 }
 
 }  // namespace
 
 __attribute__((target_clones("avx2", "default")))
-void fd_four_rows(const RowDifferences* const rows[4], int count, Vec3r* const positions[4],
+bool fd_four_rows(const RowDifferences* const rows[4], int count, Vec3r* const positions[4],
                   Vec3r* const* normals) {
   positions_of(rows, count, positions);
-  if (normals != nullptr) normals_of(rows, count, normals);
+  return normals != nullptr && normals_of(rows, count, normals);
 }
 
 }  // namespace fdtess

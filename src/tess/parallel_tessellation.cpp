@@ -29,16 +29,16 @@ class RecordingSink : public ChunkSink {
     positions_.reserve(samples_);
     normals_.reserve(samples_);
   }
-  void begin_face(std::uint32_t face, int size) override { events_.push_back({Kind::kBegin, face, size, 0, 0, 0}); }
+  void begin_face(std::uint32_t face, int size) override { events_.push_back({Kind::kBegin, face, size, 0, 0, 0, false}); }
   void samples(const SampleSpan& s) override {
-    events_.push_back({Kind::kSpan, s.face, s.row, s.first, s.count, positions_.size()});
+    events_.push_back({Kind::kSpan, s.face, s.row, s.first, s.count, positions_.size(), s.unit_normals});
     positions_.insert(positions_.end(), s.positions, s.positions + s.count);
     if (s.normals) normals_.insert(normals_.end(), s.normals, s.normals + s.count);
     if (s.uvs) uvs_.insert(uvs_.end(), s.uvs, s.uvs + s.count);
     has_normals_ = s.normals != nullptr;
     has_uvs_ = s.uvs != nullptr;
   }
-  void end_face(std::uint32_t face) override { events_.push_back({Kind::kEnd, face, 0, 0, 0, 0}); }
+  void end_face(std::uint32_t face) override { events_.push_back({Kind::kEnd, face, 0, 0, 0, 0, false}); }
 
   void replay(SampleSink& sink) const {
     for (const Event& e : events_) {
@@ -48,7 +48,7 @@ class RecordingSink : public ChunkSink {
         case Kind::kSpan:
           sink.samples({e.face, e.a, e.b, e.count, positions_.data() + e.offset,
                         has_normals_ ? normals_.data() + e.offset : nullptr,
-                        has_uvs_ ? uvs_.data() + e.offset : nullptr});
+                        has_uvs_ ? uvs_.data() + e.offset : nullptr, e.unit_normals});
           break;
       }
     }
@@ -61,6 +61,7 @@ class RecordingSink : public ChunkSink {
     std::uint32_t face;
     int a, b, count;  // begin: a = size; span: a = row, b = first
     std::size_t offset;
+    bool unit_normals;
   };
   std::size_t samples_;
   std::vector<Event> events_;

@@ -64,8 +64,9 @@ void fd_row(const RowDifferences& d, int skip, int count, Vec3r* positions, Vec3
 // are fd_row's: each SIMD lane carries one row through the same operations in the same order,
 // with x, y and z in vectors of their own, so that a sample's cross product and length take
 // no shuffles and four rows share each square root and divide. positions[r] and normals[r]
-// need count + kRowKernelSlack elements.
-void fd_four_rows(const RowDifferences* const rows[4], int count, Vec3r* const positions[4],
+// need count + kRowKernelSlack elements. Returns whether normals were written and every one
+// had a positive, finite length (so that none is zero: SampleSpan::unit_normals).
+bool fd_four_rows(const RowDifferences* const rows[4], int count, Vec3r* const positions[4],
                   Vec3r* const* normals);
 
 // The same samples by the plain scalar loop, from `d`'s current one, leaving `d` after the

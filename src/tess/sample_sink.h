@@ -21,6 +21,9 @@ struct SampleSpan {
   const Vec3r* positions = nullptr;
   const Vec3r* normals = nullptr;  // unit; null when normals were not requested
   const Vec2r* uvs = nullptr;      // texture coordinates; null when the run has none
+  // The producer's promise that every normal came from a positive, finite length, so that
+  // none is zero (float_vertex then has no zero normal to replace, and need not look).
+  bool unit_normals = false;
 };
 
 // The lattice position of parameter t (0..n) along edge k of a face, in that face's frame:

@@ -114,10 +114,11 @@ struct RowsToSink {
   SampleSink& sink;
   std::uint32_t face;
   int length;
-  void row(int j, const Vec3r* positions, const Vec3r* normals) {
+  void row(int j, const Vec3r* positions, const Vec3r* normals, bool unit_normals) {
     for (int first = 0; first < length; first += kSpanCapacity) {
       const int count = std::min(kSpanCapacity, length - first);
-      sink.samples({face, j, first, count, positions + first, normals ? normals + first : nullptr, nullptr});
+      sink.samples({face, j, first, count, positions + first, normals ? normals + first : nullptr, nullptr,
+                    unit_normals});
     }
   }
 };

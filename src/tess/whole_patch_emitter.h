@@ -31,8 +31,9 @@ class WholePatchEmitter {
   // Whether emit() takes the face of this plan.
   static bool takes(const FacePlan& plan) { return is_whole_patch(plan) && plan.size < kMaxSamples; }
 
-  // Rows [row_begin, row_end) of `patch`, the whole-face patch of a plan that takes() takes, each handed to
-  // out.row(j, positions, normals) in order (samples 0 .. size; normals null without normals).
+  // Rows [row_begin, row_end) of `patch`, the whole-face patch of a plan that takes() takes,
+  // each handed to out.row(j, positions, normals, unit_normals) in order (samples 0 .. size;
+  // normals null without normals; unit_normals as SampleSpan's).
   // Rows before row_begin are stepped through, not computed.
   template <class Out>
   void emit(const PlacedPatch& patch, int row_begin, int row_end, Out& out);
@@ -84,13 +85,14 @@ void WholePatchEmitter::flush(int first_row, int held, Out& out) {
     positions[r] = positions_.data() + r * kStride;
     normals[r] = normals_ ? normal_rows_.data() + r * kStride : nullptr;
   }
+  bool unit = false;  // the rows left over for fd_row make no promise
   if (held == 4) {
     const RowDifferences* const rows[4] = {&rows_[0], &rows_[1], &rows_[2], &rows_[3]};
-    fd_four_rows(rows, length_, positions, normals_ ? normals : nullptr);
+    unit = fd_four_rows(rows, length_, positions, normals_ ? normals : nullptr);
   } else {
     for (int r = 0; r < held; ++r) fd_row(rows_[r], 0, length_, positions[r], normals[r]);
   }
-  for (int r = 0; r < held; ++r) out.row(first_row + r, positions[r], normals[r]);
+  for (int r = 0; r < held; ++r) out.row(first_row + r, positions[r], normals[r], unit);
 }
 
 }  // namespace fdtess
