@@ -153,6 +153,21 @@ TEST(FourRowKernel, GivesFdRowsBitsInEveryLane) {
   }
 }
 
+// Four rows' position and normal arrays of `size` elements each, filled with (7, 7, 7).
+struct FourRowOutputs {
+  std::vector<Vec3r> p[4], n[4];
+  Vec3r* positions[4];
+  Vec3r* normals[4];
+  explicit FourRowOutputs(int size) {
+    for (int r = 0; r < 4; ++r) {
+      p[r].assign(size, Vec3r{7, 7, 7});
+      n[r] = p[r];
+      positions[r] = p[r].data();
+      normals[r] = n[r].data();
+    }
+  }
+};
+
 // fd_four_rows promises unit normals (SampleSpan::unit_normals) exactly when every length was
 // positive and finite.
 TEST(FourRowKernel, PromisesUnitNormalsOnlyWhenEveryLengthIsPositiveAndFinite) {
@@ -160,15 +175,9 @@ TEST(FourRowKernel, PromisesUnitNormalsOnlyWhenEveryLengthIsPositiveAndFinite) {
   RowDifferences rows[4] = {random_start(rng), random_start(rng), random_start(rng), random_start(rng)};
   const RowDifferences* const starts[4] = {&rows[0], &rows[1], &rows[2], &rows[3]};
   constexpr int kCount = 17;
-  std::vector<Vec3r> p[4], n[4];
-  Vec3r* positions[4];
-  Vec3r* normals[4];
-  for (int r = 0; r < 4; ++r) {
-    p[r].resize(kCount + kRowKernelSlack);
-    n[r].resize(kCount + kRowKernelSlack);
-    positions[r] = p[r].data();
-    normals[r] = n[r].data();
-  }
+  FourRowOutputs out(kCount + kRowKernelSlack);
+  Vec3r* const* positions = out.positions;
+  Vec3r* const* normals = out.normals;
   EXPECT_TRUE(fd_four_rows(starts, kCount, positions, normals)) << "random tangents";
   // One parallel sample in one row.
   RowDifferences parallel = rows[2];
@@ -193,16 +202,10 @@ TEST(FourRowKernel, WritesNothingPastItsSlack) {
   RowDifferences rows[4] = {random_start(rng), random_start(rng), random_start(rng), random_start(rng)};
   const RowDifferences* const starts[4] = {&rows[0], &rows[1], &rows[2], &rows[3]};
   constexpr int kCount = 9;
-  std::vector<Vec3r> p[4], n[4];
-  Vec3r* positions[4];
-  Vec3r* normals[4];
-  for (int r = 0; r < 4; ++r) {
-    p[r].assign(kCount + kRowKernelSlack + 2, Vec3r{7, 7, 7});
-    n[r] = p[r];
-    positions[r] = p[r].data();
-    normals[r] = n[r].data();
-  }
-  fd_four_rows(starts, kCount, positions, normals);
+  FourRowOutputs out(kCount + kRowKernelSlack + 2);
+  std::vector<Vec3r>* p = out.p;
+  std::vector<Vec3r>* n = out.n;
+  fd_four_rows(starts, kCount, out.positions, out.normals);
   for (int r = 0; r < 4; ++r)
     for (std::size_t k = kCount + kRowKernelSlack; k < p[r].size(); ++k) {
       EXPECT_TRUE(same_bits(p[r][k], Vec3r{7, 7, 7})) << "row " << r << ", " << k;

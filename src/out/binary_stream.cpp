@@ -75,8 +75,9 @@ __attribute__((target("avx2"))) void encode_records_by_overlap(std::span<const F
 // (vertex_stream.cpp): minps gives (v < lo ? v : lo), maxps (v > hi ? v : hi).
 __attribute__((target("avx2"))) void encode_records_and_bounds(std::span<const FloatVertex> run, unsigned char* p,
                                                                Bounds& bounds) {
-  __m256 lo = _mm256_setr_ps(bounds.min[0], bounds.min[1], bounds.min[2], 0, 0, 0, bounds.uv_min[0], bounds.uv_min[1]);
-  __m256 hi = _mm256_setr_ps(bounds.max[0], bounds.max[1], bounds.max[2], 0, 0, 0, bounds.uv_max[0], bounds.uv_max[1]);
+  alignas(32) float lanes_lo[8], lanes_hi[8];
+  bounds.to_lanes(lanes_lo, lanes_hi);
+  __m256 lo = _mm256_load_ps(lanes_lo), hi = _mm256_load_ps(lanes_hi);
   const FloatVertex* vertex = run.data();
   const FloatVertex* const last = vertex + run.size() - 1;
 #pragma GCC unroll 4
@@ -90,17 +91,9 @@ __attribute__((target("avx2"))) void encode_records_and_bounds(std::span<const F
   lo = _mm256_min_ps(v, lo);
   hi = _mm256_max_ps(v, hi);
   store_vertex_le(p, *last, false);
-  alignas(32) float l[8], h[8];
-  _mm256_store_ps(l, lo);
-  _mm256_store_ps(h, hi);
-  for (int a = 0; a < 3; ++a) {
-    bounds.min[a] = l[a];
-    bounds.max[a] = h[a];
-  }
-  for (int a = 0; a < 2; ++a) {
-    bounds.uv_min[a] = l[6 + a];
-    bounds.uv_max[a] = h[6 + a];
-  }
+  _mm256_store_ps(lanes_lo, lo);
+  _mm256_store_ps(lanes_hi, hi);
+  bounds.from_lanes(lanes_lo, lanes_hi);
 }
 #endif
 

@@ -160,8 +160,11 @@ static_assert(sizeof(Floats8) == sizeof(FloatVertex));
 // function, not Bounds::add itself: Clang 14 does not link target_clones on member functions.
 __attribute__((target_clones("avx2", "default")))
 void add_to_bounds(std::span<const FloatVertex> run, Bounds& bounds) {
-  Floats8 lo = {bounds.min[0], bounds.min[1], bounds.min[2], 0, 0, 0, bounds.uv_min[0], bounds.uv_min[1]};
-  Floats8 hi = {bounds.max[0], bounds.max[1], bounds.max[2], 0, 0, 0, bounds.uv_max[0], bounds.uv_max[1]};
+  float lanes_lo[8], lanes_hi[8];
+  bounds.to_lanes(lanes_lo, lanes_hi);
+  Floats8 lo, hi;
+  std::memcpy(&lo, lanes_lo, sizeof lo);
+  std::memcpy(&hi, lanes_hi, sizeof hi);
 #pragma GCC unroll 4
   for (const FloatVertex& vertex : run) {
     Floats8 v;
@@ -169,13 +172,26 @@ void add_to_bounds(std::span<const FloatVertex> run, Bounds& bounds) {
     lo = v < lo ? v : lo;
     hi = hi < v ? v : hi;
   }
+  std::memcpy(lanes_lo, &lo, sizeof lo);
+  std::memcpy(lanes_hi, &hi, sizeof hi);
+  bounds.from_lanes(lanes_lo, lanes_hi);
+}
+
+void Bounds::to_lanes(float lo[8], float hi[8]) const {
+  const float l[8] = {min[0], min[1], min[2], 0, 0, 0, uv_min[0], uv_min[1]};
+  const float h[8] = {max[0], max[1], max[2], 0, 0, 0, uv_max[0], uv_max[1]};
+  std::memcpy(lo, l, sizeof l);
+  std::memcpy(hi, h, sizeof h);
+}
+
+void Bounds::from_lanes(const float lo[8], const float hi[8]) {
   for (int a = 0; a < 3; ++a) {
-    bounds.min[a] = lo[a];
-    bounds.max[a] = hi[a];
+    min[a] = lo[a];
+    max[a] = hi[a];
   }
   for (int a = 0; a < 2; ++a) {
-    bounds.uv_min[a] = lo[6 + a];
-    bounds.uv_max[a] = hi[6 + a];
+    uv_min[a] = lo[6 + a];
+    uv_max[a] = hi[6 + a];
   }
 }
 

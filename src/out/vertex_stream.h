@@ -89,6 +89,11 @@ struct Bounds {
   std::array<float, 2> uv_max{-std::numeric_limits<float>::infinity(),
                               -std::numeric_limits<float>::infinity()};
   void add(std::span<const FloatVertex> run);
+  // The bounds as the lanes of a whole FloatVertex (position, normal, uv; the normal's lanes
+  // zero), for loops that take the min and max of all eight floats of each vertex at once; and
+  // back, the normal's lanes dropped.
+  void to_lanes(float lo[8], float hi[8]) const;
+  void from_lanes(const float lo[8], const float hi[8]);
 };
 
 // Polls `cancelled` (which may be empty) and throws Interrupted when it says so.

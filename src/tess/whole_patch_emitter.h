@@ -5,7 +5,7 @@
 // samples are FaceEmitter's to the bit, for any band of rows.
 //
 // Three of the four rows wait in a buffer while the first goes out, so the buffer is a fixed
-// one, for rows of up to kMaxSamples (lattices up to depth 10: 197 KiB): the tessellator's memory
+// one, for rows of up to kMaxSamples (lattices up to depth 10: 192 KiB): the tessellator's memory
 // stays the same whatever the depth. Longer rows are left to FaceEmitter.
 #include <cstddef>
 #include <stdexcept>
