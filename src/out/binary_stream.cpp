@@ -60,40 +60,39 @@ namespace {
 // Records without texture coordinates, each but the last copied as its whole FloatVertex in
 // one 32-byte move: the last 8 bytes (the texture coordinate) fall on the next record, which
 // overwrites them. Little-endian, as x86 is. A third of the instructions of a 16- and an
-// 8-byte copy per vertex.
-__attribute__((target("avx2"))) void encode_records_by_overlap(std::span<const FloatVertex> run, unsigned char* p) {
-  const std::size_t last = run.size() - 1;
-#pragma GCC unroll 4
-  for (std::size_t k = 0; k < last; ++k)
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(p + k * kVertexBytes),
-                        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&run[k])));
-  store_vertex_le(p + last * kVertexBytes, run[last], false);
-}
-
-// encode_records_by_overlap and Bounds::add in one pass over the run: each vertex loaded once,
-// its min, max and record from the one load. The same min and max as add_to_bounds
-// (vertex_stream.cpp): minps gives (v < lo ? v : lo), maxps (v > hi ? v : hi).
-__attribute__((target("avx2"))) void encode_records_and_bounds(std::span<const FloatVertex> run, unsigned char* p,
-                                                               Bounds& bounds) {
+// 8-byte copy per vertex. With `bounds`, Bounds::add of the run from the same loads: the same
+// min and max as add_to_bounds (vertex_stream.cpp), since minps gives (v < lo ? v : lo) and
+// maxps (v > hi ? v : hi).
+template <bool kBounds>
+__attribute__((target("avx2"))) void encode_records_by_overlap(std::span<const FloatVertex> run, unsigned char* p,
+                                                               Bounds* bounds) {
   alignas(32) float lanes_lo[8], lanes_hi[8];
-  bounds.to_lanes(lanes_lo, lanes_hi);
-  __m256 lo = _mm256_load_ps(lanes_lo), hi = _mm256_load_ps(lanes_hi);
+  __m256 lo, hi;
+  if constexpr (kBounds) {
+    bounds->to_lanes(lanes_lo, lanes_hi);
+    lo = _mm256_load_ps(lanes_lo);
+    hi = _mm256_load_ps(lanes_hi);
+  }
   const FloatVertex* vertex = run.data();
   const FloatVertex* const last = vertex + run.size() - 1;
 #pragma GCC unroll 4
   for (; vertex != last; ++vertex, p += kVertexBytes) {
     const __m256 v = _mm256_loadu_ps(reinterpret_cast<const float*>(vertex));
-    lo = _mm256_min_ps(v, lo);
-    hi = _mm256_max_ps(v, hi);
+    if constexpr (kBounds) {
+      lo = _mm256_min_ps(v, lo);
+      hi = _mm256_max_ps(v, hi);
+    }
     _mm256_storeu_ps(reinterpret_cast<float*>(p), v);
   }
-  const __m256 v = _mm256_loadu_ps(reinterpret_cast<const float*>(last));
-  lo = _mm256_min_ps(v, lo);
-  hi = _mm256_max_ps(v, hi);
   store_vertex_le(p, *last, false);
-  _mm256_store_ps(lanes_lo, lo);
-  _mm256_store_ps(lanes_hi, hi);
-  bounds.from_lanes(lanes_lo, lanes_hi);
+  if constexpr (kBounds) {
+    const __m256 v = _mm256_loadu_ps(reinterpret_cast<const float*>(last));
+    lo = _mm256_min_ps(v, lo);
+    hi = _mm256_max_ps(v, hi);
+    _mm256_store_ps(lanes_lo, lo);
+    _mm256_store_ps(lanes_hi, hi);
+    bounds->from_lanes(lanes_lo, lanes_hi);
+  }
 }
 #endif
 
@@ -101,7 +100,7 @@ __attribute__((target("avx2"))) void encode_records_and_bounds(std::span<const F
 
 void encode_vertex_records(std::span<const FloatVertex> run, bool uvs, unsigned char* p) {
 #if FDTESS_X86_SIMD
-  if (!uvs && !run.empty() && has_avx2()) return encode_records_by_overlap(run, p);
+  if (!uvs && !run.empty() && has_avx2()) return encode_records_by_overlap<false>(run, p, nullptr);
 #endif
   // One loop per record layout: a layout tested per vertex keeps the stores apart (about twice
   // the instructions per vertex).
@@ -131,7 +130,7 @@ void BinaryVertexWriter::vertices(std::span<const FloatVertex> run) {
     Bounds& b = bounds;
     // Captured by value: the byte stores may alias anything read through a reference.
     extend_in_pieces(*out_, run.size(), kVertexBytes, [run, &b](unsigned char* p, std::size_t begin, std::size_t end) {
-      encode_records_and_bounds(run.subspan(begin, end - begin), p, b);
+      encode_records_by_overlap<true>(run.subspan(begin, end - begin), p, &b);
     });
     return;
   }
@@ -210,14 +209,13 @@ unsigned char* put_triangle_run(unsigned char* p, QuadCorners q, std::uint64_t b
         v2 += d2;
         p += 48;
       }
-      const std::uint64_t done = static_cast<std::uint64_t>(groups) * kGroupQuads;
-      q = {q.a + done * below_step, q.b + done * below_step, q.c + done * above_step, q.d + done * above_step};
+      q = q.stepped(static_cast<std::uint64_t>(groups) * kGroupQuads, below_step, above_step);
       count -= groups * kGroupQuads;
     }
   }
   for (int k = 0; k < count; ++k) {
     p = put_triangles<Index>(p, q);
-    q = {q.a + below_step, q.b + below_step, q.c + above_step, q.d + above_step};
+    q = q.stepped(1, below_step, above_step);
   }
   return p;
 }

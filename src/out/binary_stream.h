@@ -96,6 +96,11 @@ class BinaryVertexWriter final : public VertexWriter {
 // a = (i, j), b = (i + 1, j), c = (i + 1, j + 1), d = (i, j + 1), counter-clockwise like the face.
 struct QuadCorners {
   std::uint64_t a, b, c, d;
+  // The corners `quads` quads further along a run whose a and b step by below_step and c and
+  // d by above_step (modulo 2^64).
+  QuadCorners stepped(std::uint64_t quads, std::uint64_t below_step, std::uint64_t above_step) const {
+    return {a + quads * below_step, b + quads * below_step, c + quads * above_step, d + quads * above_step};
+  }
 };
 
 // Encodes quads [begin, end) of a row of n lattice quads, between index rows `below` and

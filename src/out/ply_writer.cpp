@@ -70,7 +70,7 @@ unsigned char* put_quad_faces(unsigned char* p, QuadCorners q, std::uint64_t bel
   }
   for (int k = 0; k < count; ++k) {
     p = put_face(p, {q.a, q.b, q.c, q.d});
-    q = {q.a + below_step, q.b + below_step, q.c + above_step, q.d + above_step};
+    q = q.stepped(1, below_step, above_step);
   }
   return p;
 }
@@ -108,7 +108,7 @@ unsigned char* put_triangle_faces(unsigned char* p, QuadCorners q, std::uint64_t
   for (int k = 0; k < count; ++k) {
     p = put_face(p, {q.a, q.b, q.c});
     p = put_face(p, {q.a, q.c, q.d});
-    q = {q.a + below_step, q.b + below_step, q.c + above_step, q.d + above_step};
+    q = q.stepped(1, below_step, above_step);
   }
   return p;
 }

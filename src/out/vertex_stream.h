@@ -147,23 +147,19 @@ void for_each_index_row(const LatticeNumbering& numbering, std::uint32_t face, i
 
 // Calls quad(a, b, c, d) for every lattice quad of the numbering's faces, in face order, each
 // face row-major: the corners (i, j), (i+1, j), (i+1, j+1), (i, j+1), counter-clockwise like
-// the face (none for a hole). Two rows of indices are kept, O(N).
+// the face (none for a hole).
 template <class Quad>
 void for_each_quad(const LatticeNumbering& numbering, const std::function<bool()>& cancelled,
                    Quad&& quad) {
   const int n = numbering.size();
-  std::vector<std::uint64_t> below(n + 1), above(n + 1);
   const FaceRange range = numbering.range();
   for (std::uint32_t f = range.first; f < range.last; ++f) {
     check_cancelled(cancelled);
-    if (numbering.is_hole(f)) continue;  // a hole has no quads
-    const LatticeNumbering::FaceIndices indices(numbering, f);
-    indices.row(0, below.data());
-    for (int j = 0; j < n; ++j) {
-      indices.row(j + 1, above.data());
-      for (int i = 0; i < n; ++i) quad(below[i], below[i + 1], above[i + 1], above[i]);
-      below.swap(above);
-    }
+    for_each_index_row(numbering, f, 0, n,
+                       [&](const LatticeNumbering::IndexRow& below, const LatticeNumbering::IndexRow& above) {
+                         for (int i = 0; i < n; ++i)
+                           quad(below.at(i, n), below.at(i + 1, n), above.at(i + 1, n), above.at(i, n));
+                       });
   }
 }
 

@@ -39,14 +39,13 @@ class WholePatchEmitter {
   void emit(const PlacedPatch& patch, int row_begin, int row_end, Out& out);
 
  private:
-  // Runs the rows held in rows_[0 .. held) and hands them on.
+  // Runs the rows held in rows_[0 .. held), of `length` samples, and hands them on.
   template <class Out>
-  void flush(int first_row, int held, Out& out);
+  void flush(int first_row, int held, int length, Out& out);
 
   static constexpr std::size_t kStride = kMaxSamples + kRowKernelSlack;
 
   bool normals_;
-  int length_ = 0;  // samples per row (size + 1)
   std::vector<Vec3r> positions_, normal_rows_;  // 4 rows of kStride, allocated on first use
   RowDifferences rows_[4];
   RowStarts starts_;
@@ -56,7 +55,6 @@ template <class Out>
 void WholePatchEmitter::emit(const PlacedPatch& patch, int row_begin, int row_end, Out& out) {
   const int n = patch.size;
   if (n + 1 > kMaxSamples) throw std::logic_error("a row too long for the four-row buffer");
-  length_ = n + 1;
   if (positions_.empty()) {
     positions_.resize(4 * kStride);
     if (normals_) normal_rows_.resize(4 * kStride);
@@ -67,18 +65,18 @@ void WholePatchEmitter::emit(const PlacedPatch& patch, int row_begin, int row_en
     if (j >= row_begin) {
       rows_[held++] = starts_.d[0];
       if (held == 4) {
-        flush(first_held, held, out);
+        flush(first_held, held, n + 1, out);
         held = 0;
         first_held = j + 1;
       }
     }
     if (j < n) step_rows(starts_, normals_);
   }
-  flush(first_held, held, out);
+  flush(first_held, held, n + 1, out);
 }
 
 template <class Out>
-void WholePatchEmitter::flush(int first_row, int held, Out& out) {
+void WholePatchEmitter::flush(int first_row, int held, int length, Out& out) {
   Vec3r* positions[4];
   Vec3r* normals[4];
   for (int r = 0; r < 4; ++r) {
@@ -88,9 +86,9 @@ void WholePatchEmitter::flush(int first_row, int held, Out& out) {
   bool unit = false;  // the rows left over for fd_row make no promise
   if (held == 4) {
     const RowDifferences* const rows[4] = {&rows_[0], &rows_[1], &rows_[2], &rows_[3]};
-    unit = fd_four_rows(rows, length_, positions, normals_ ? normals : nullptr);
+    unit = fd_four_rows(rows, length, positions, normals_ ? normals : nullptr);
   } else {
-    for (int r = 0; r < held; ++r) fd_row(rows_[r], 0, length_, positions[r], normals[r]);
+    for (int r = 0; r < held; ++r) fd_row(rows_[r], 0, length, positions[r], normals[r]);
   }
   for (int r = 0; r < held; ++r) out.row(first_row + r, positions[r], normals[r], unit);
 }
