@@ -359,6 +359,41 @@ TEST(BinaryVertexWriter, WritesTheRecordsAndBoundsOfItsPartsForEveryRunLength) {
     }
 }
 
+// A parallel vertex pass: each chunk's records and bounds encoded on a worker
+// (encode_records), then handed to records() in order, gives the bytes and bounds of the one
+// serial vertices() call, for every place the run is cut into two chunks. Bounds of chunks
+// merge as one run's would: -0 and +0 compare equal, and the first one seen is kept.
+TEST(BinaryVertexWriter, ChunksEncodedApartGiveTheRecordsAndBoundsOfOneRun) {
+  std::vector<FloatVertex> run;
+  for (int k = 0; k < 19; ++k) {
+    const float zero = k % 2 ? -0.0f : 0.0f;  // signed zeros alternate at the minimum and maximum
+    run.push_back({{zero, float(k % 5) * zero, 0.5f * k}, {0, 1, 0}, {zero, float(k % 3)}});
+  }
+  for (const bool uvs : {false, true})
+    for (std::size_t cut = 1; cut < run.size(); ++cut) {
+      const std::span<const FloatVertex> whole(run);
+      RecordingStream serial_stream(SIZE_MAX), chunked_stream(SIZE_MAX);
+      BinaryVertexWriter serial(&serial_stream, uvs), chunked(&chunked_stream, uvs);
+      serial.vertices(whole);
+      for (const std::span<const FloatVertex> chunk : {whole.first(cut), whole.subspan(cut)}) {
+        std::vector<unsigned char> records(chunk.size() * chunked.record_bytes());
+        Bounds bounds;
+        chunked.encode_records(chunk, records.data(), bounds);
+        chunked.records(bounds, records);
+      }
+      EXPECT_EQ(chunked_stream.bytes, serial_stream.bytes) << "cut at " << cut;
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_EQ(std::signbit(chunked.bounds.min[a]), std::signbit(serial.bounds.min[a])) << cut << " axis " << a;
+        EXPECT_EQ(std::signbit(chunked.bounds.max[a]), std::signbit(serial.bounds.max[a])) << cut << " axis " << a;
+      }
+      EXPECT_EQ(chunked.bounds.min, serial.bounds.min) << cut;
+      EXPECT_EQ(chunked.bounds.max, serial.bounds.max) << cut;
+      EXPECT_EQ(std::signbit(chunked.bounds.uv_min[0]), std::signbit(serial.bounds.uv_min[0])) << cut;
+      EXPECT_EQ(chunked.bounds.uv_min, serial.bounds.uv_min) << cut;
+      EXPECT_EQ(chunked.bounds.uv_max, serial.bounds.uv_max) << cut;
+    }
+}
+
 // The low `size` bytes of v, little-endian.
 void put_le(std::vector<unsigned char>& out, std::uint64_t v, int size) {
   for (int k = 0; k < size; ++k) out.push_back(static_cast<unsigned char>(v >> (8 * k)));

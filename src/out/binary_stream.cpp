@@ -139,8 +139,16 @@ void BinaryVertexWriter::vertices(std::span<const FloatVertex> run) {
   if (out_) write_vertex_records(*out_, run, uvs_);
 }
 
-void BinaryVertexWriter::records(std::span<const FloatVertex> run, std::span<const unsigned char> bytes) {
-  bounds.add(run);
+void BinaryVertexWriter::encode_records(std::span<const FloatVertex> run, unsigned char* out, Bounds& chunk) const {
+#if FDTESS_X86_SIMD
+  if (!uvs_ && !run.empty() && has_avx2()) return encode_records_by_overlap<true>(run, out, &chunk);
+#endif
+  encode_vertex_records(run, uvs_, out);
+  chunk.add(run);
+}
+
+void BinaryVertexWriter::records(const Bounds& chunk, std::span<const unsigned char> bytes) {
+  bounds.add(chunk);
   out_->write(bytes.data(), bytes.size());
 }
 

@@ -81,10 +81,8 @@ class BinaryVertexWriter final : public VertexWriter {
   void vertices(std::span<const FloatVertex> run) override;
   UvOrigin uv_origin() const override { return UvOrigin::kTop; }
   std::size_t record_bytes() const override { return out_ ? vertex_bytes(uvs_) : 0; }
-  void encode_records(std::span<const FloatVertex> run, unsigned char* out) const override {
-    encode_vertex_records(run, uvs_, out);
-  }
-  void records(std::span<const FloatVertex> run, std::span<const unsigned char> bytes) override;
+  void encode_records(std::span<const FloatVertex> run, unsigned char* out, Bounds& chunk) const override;
+  void records(const Bounds& chunk, std::span<const unsigned char> bytes) override;
   Bounds bounds;
 
  private:

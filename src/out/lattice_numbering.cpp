@@ -130,23 +130,6 @@ int LatticeNumbering::corner_number(std::uint32_t f, VertexIndex v) const {
   return k;
 }
 
-namespace {
-// Row j's three runs on the elements `bits`, with the interior's inner samples when `interior`.
-LatticeNumbering::RowShare row_share(ElementBits bits, bool interior, int n, int j) {
-  if (j == 0) return {bool(bits & corner_bit(0)), bool(bits & edge_bit(0)), bool(bits & corner_bit(1))};
-  if (j == n) return {bool(bits & corner_bit(3)), bool(bits & edge_bit(2)), bool(bits & corner_bit(2))};
-  return {bool(bits & edge_bit(3)), interior, bool(bits & edge_bit(1))};
-}
-}  // namespace
-
-LatticeNumbering::RowShare LatticeNumbering::owned_in_row(std::uint32_t f, int j) const {
-  if (quads_.is_hole(f)) return {};
-  return row_share(ownership(f), true, n_, j);
-}
-
-LatticeNumbering::RowShare LatticeNumbering::elements_in_row(ElementBits elements, int n, int j) {
-  return row_share(elements, false, n, j);
-}
 
 bool LatticeNumbering::owns(std::uint32_t f, int i, int j) const {
   bool kept = false;

@@ -69,13 +69,17 @@ class LatticeNumbering {
     template <class Run>
     void for_each_run(int n, int begin, int end, Run&& run) const;
   };
-  // The samples of row j that face f owns (none for a hole).
-  RowShare owned_in_row(std::uint32_t f, int j) const;
+  // The samples of row j that face f owns (none for a hole). Inline: it runs for every span of
+  // samples, and out of line GCC returns the three flags through the stack, a store-forwarding
+  // stall on every call (measured with perf: a tenth of the vertex pass's time at -j 2).
+  RowShare owned_in_row(std::uint32_t f, int j) const {
+    return is_hole(f) ? RowShare{} : row_share(ownership(f), true, n_, j);
+  }
   // Whether face f (any face of the mesh) owns its sample (i, j): owned_in_row asked about one
   // sample, so that the rule is written once.
   bool owns(std::uint32_t f, int i, int j) const;
   // The samples of row j on the border elements named (never the interior).
-  static RowShare elements_in_row(ElementBits elements, int n, int j);
+  static RowShare elements_in_row(ElementBits elements, int n, int j) { return row_share(elements, false, n, j); }
 
   // Samples owned by an earlier face that the part touches: they are indices
   // [first, first + count) of the part, in the owner's row-major order.
@@ -141,6 +145,13 @@ class LatticeNumbering {
   int edge_number(std::uint32_t f, HalfedgeIndex h) const;
   int corner_number(std::uint32_t f, VertexIndex v) const;
   void find_imports();
+
+  // Row j's three runs on the elements `bits`, with the interior's inner samples when `interior`.
+  static RowShare row_share(ElementBits bits, bool interior, int n, int j) {
+    if (j == 0) return {bool(bits & corner_bit(0)), bool(bits & edge_bit(0)), bool(bits & corner_bit(1))};
+    if (j == n) return {bool(bits & corner_bit(3)), bool(bits & edge_bit(2)), bool(bits & corner_bit(2))};
+    return {bool(bits & edge_bit(3)), interior, bool(bits & edge_bit(1))};
+  }
 
   const QuadMesh& quads_;
   int n_;

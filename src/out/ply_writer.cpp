@@ -23,10 +23,10 @@ class PlyVertexWriter : public VertexWriter {
   PlyVertexWriter(ByteStream& out, bool uvs) : out_(out), uvs_(uvs) {}
   void vertices(std::span<const FloatVertex> run) override { write_vertex_records(out_, run, uvs_); }
   std::size_t record_bytes() const override { return vertex_bytes(uvs_); }
-  void encode_records(std::span<const FloatVertex> run, unsigned char* out) const override {
-    encode_vertex_records(run, uvs_, out);
+  void encode_records(std::span<const FloatVertex> run, unsigned char* out, Bounds&) const override {
+    encode_vertex_records(run, uvs_, out);  // PLY has no bounds to keep
   }
-  void records(std::span<const FloatVertex>, std::span<const unsigned char> bytes) override {
+  void records(const Bounds&, std::span<const unsigned char> bytes) override {
     out_.write(bytes.data(), bytes.size());
   }
 

@@ -59,16 +59,19 @@ class SelectingSink : public SampleSink {
     run_.append(s, import_ ? LatticeNumbering::elements_in_row(import_, n, s.row) : numbering_.owned_in_row(s.face, s.row),
                 n, out_.uv_origin());
   }
-  // Vertices selected elsewhere (OwnedSamples), after those held, with their records when
-  // the writer has records encoded on the workers.
-  void pass_on(std::span<const FloatVertex> run, std::span<const unsigned char> records) {
+  // Vertices selected elsewhere (OwnedSamples), after those held: as vertices, or as `count`
+  // records with their bounds when the writer has records encoded on the workers.
+  void pass_on(std::span<const FloatVertex> run) {
     flush();
     if (run.empty()) return;
-    if (out_.record_bytes() > 0)
-      out_.records(run, records);
-    else
-      out_.vertices(run);
+    out_.vertices(run);
     written_ += run.size();
+  }
+  void pass_on(std::span<const unsigned char> records, const Bounds& bounds, std::size_t count) {
+    flush();
+    if (count == 0) return;
+    out_.records(bounds, records);
+    written_ += count;
   }
   void flush() {
     const std::span<const FloatVertex> held = run_.vertices();
@@ -89,16 +92,21 @@ class SelectingSink : public SampleSink {
 };
 
 // SelectingSink's work for the faces of the range, done on a worker thread for one chunk of
-// rows: the owned samples, as floats, in order. Progress and cancellation are the caller's, in
-// chunk order (faces_begun).
+// rows: the owned samples, as floats, in order; or, for a writer with records, their records
+// and bounds, each span's floats converted into a buffer of one row and encoded from there, so
+// that a chunk's footprint in the core's cache is its records alone. Progress and cancellation
+// are the caller's, in chunk order (faces_begun).
 class OwnedSamples : public ChunkSink {
  public:
   // `capacity`: at least the samples of a chunk.
   OwnedSamples(const LatticeNumbering& numbering, std::size_t capacity, const VertexWriter& writer)
-      : numbering_(numbering), writer_(writer), origin_(writer.uv_origin()), run_(capacity),
-        records_(capacity * writer.record_bytes()) {}
+      : numbering_(numbering), writer_(writer), origin_(writer.uv_origin()), record_bytes_(writer.record_bytes()),
+        capacity_(capacity), run_(record_bytes_ > 0 ? static_cast<std::size_t>(numbering.size()) + 1 : capacity),
+        records_(capacity * record_bytes_) {}
   void clear() override {
     run_.clear();
+    count_ = 0;
+    bounds_ = Bounds{};
     faces_begun = 0;
   }
   void begin_face(std::uint32_t face, int size) override {
@@ -107,15 +115,26 @@ class OwnedSamples : public ChunkSink {
     ++faces_begun;
   }
   void samples(const SampleSpan& s) override {
-    if (run_.room() < static_cast<std::size_t>(s.count)) throw std::logic_error("chunk past its sample budget");
-    const std::size_t before = run_.vertices().size();
-    run_.append(s, numbering_.owned_in_row(s.face, s.row), numbering_.size(), origin_);
-    const std::size_t bytes = writer_.record_bytes();
-    if (bytes > 0) writer_.encode_records(run_.vertices().subspan(before), records_.data() + before * bytes);
+    const LatticeNumbering::RowShare share = numbering_.owned_in_row(s.face, s.row);
+    if (record_bytes_ == 0) {
+      if (run_.room() < static_cast<std::size_t>(s.count)) throw std::logic_error("chunk past its sample budget");
+      run_.append(s, share, numbering_.size(), origin_);
+      return;
+    }
+    if (capacity_ - count_ < static_cast<std::size_t>(s.count)) throw std::logic_error("chunk past its sample budget");
+    run_.clear();
+    run_.append(s, share, numbering_.size(), origin_);
+    const std::span<const FloatVertex> kept = run_.vertices();
+    if (kept.empty()) return;
+    writer_.encode_records(kept, records_.data() + count_ * record_bytes_, bounds_);
+    count_ += kept.size();
   }
-  std::span<const FloatVertex> vertices() const { return run_.vertices(); }
-  std::span<const unsigned char> records() const {
-    return {records_.data(), run_.vertices().size() * writer_.record_bytes()};
+  // Hands the chunk on, in order.
+  void pass_on(SelectingSink& sink) const {
+    if (record_bytes_ == 0)
+      sink.pass_on(run_.vertices());
+    else
+      sink.pass_on({records_.data(), count_ * record_bytes_}, bounds_, count_);
   }
 
   int faces_begun = 0;
@@ -124,8 +143,12 @@ class OwnedSamples : public ChunkSink {
   const LatticeNumbering& numbering_;
   const VertexWriter& writer_;
   UvOrigin origin_;
-  VertexRun run_;
+  std::size_t record_bytes_;
+  std::size_t capacity_;
+  VertexRun run_;  // the chunk's vertices, or with records one span's
   std::vector<unsigned char> records_;
+  std::size_t count_ = 0;  // records
+  Bounds bounds_;
 };
 
 void run_range_in_parallel(const Tessellator& tessellator, const LatticeNumbering& numbering,
@@ -133,8 +156,8 @@ void run_range_in_parallel(const Tessellator& tessellator, const LatticeNumberin
                            const std::function<bool()>& cancelled) {
   ParallelOptions options;
   options.threads = tessellator.threads();
-  // Chunks whose vertices and records (about 0.9 MiB) stay in a core's cache until written:
-  // with larger ones two workers wait on memory.
+  // Chunks whose records (about 0.4 MiB) stay in a core's cache until written: with larger
+  // ones two workers wait on memory.
   options.samples_per_chunk = std::size_t{1} << 14;
   const std::size_t capacity = options.samples_per_chunk + numbering.size() + 1;
   run_parallel_chunks(
@@ -143,7 +166,7 @@ void run_range_in_parallel(const Tessellator& tessellator, const LatticeNumberin
       [&](ChunkSink& chunk) {
         const auto& owned = static_cast<const OwnedSamples&>(chunk);
         for (int f = 0; f < owned.faces_begun; ++f) check_cancelled(cancelled);
-        sink.pass_on(owned.vertices(), owned.records());
+        owned.pass_on(sink);
       });
 }
 
@@ -196,6 +219,17 @@ void Bounds::from_lanes(const float lo[8], const float hi[8]) {
 }
 
 void Bounds::add(std::span<const FloatVertex> run) { add_to_bounds(run, *this); }
+
+void Bounds::add(const Bounds& later) {
+  for (int a = 0; a < 3; ++a) {
+    min[a] = later.min[a] < min[a] ? later.min[a] : min[a];
+    max[a] = max[a] < later.max[a] ? later.max[a] : max[a];
+  }
+  for (int a = 0; a < 2; ++a) {
+    uv_min[a] = later.uv_min[a] < uv_min[a] ? later.uv_min[a] : uv_min[a];
+    uv_max[a] = uv_max[a] < later.uv_max[a] ? later.uv_max[a] : uv_max[a];
+  }
+}
 
 void check_cancelled(const std::function<bool()>& cancelled) {
   if (cancelled && cancelled()) throw Interrupted();

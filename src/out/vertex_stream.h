@@ -10,6 +10,7 @@
 #include <functional>
 #include <limits>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "out/lattice_numbering.h"
@@ -59,22 +60,6 @@ inline FloatVertex float_vertex(const SampleSpan& s, int k, UvOrigin origin) {
 // a vector at a time (it runs for every written vertex).
 void float_vertices(const SampleSpan& s, int k0, int k1, UvOrigin origin, FloatVertex* out);
 
-// Receives the vertices of the vertex pass, in index order, in runs.
-class VertexWriter {
- public:
-  virtual ~VertexWriter() = default;
-  virtual void vertices(std::span<const FloatVertex> run) = 0;
-  // How FloatVertex::uv is to be given to this writer.
-  virtual UvOrigin uv_origin() const { return UvOrigin::kBottom; }
-  // A writer that stores each vertex as a record of a fixed size can have the workers of a
-  // parallel vertex pass encode them, so that its in-order part only writes bytes:
-  // record_bytes() is that size (0, the default: vertices() gets every run), encode_records()
-  // is then called on any thread, and records() gets, in order, each run with its records.
-  virtual std::size_t record_bytes() const { return 0; }
-  virtual void encode_records(std::span<const FloatVertex>, unsigned char*) const {}
-  virtual void records(std::span<const FloatVertex> run, std::span<const unsigned char>) { vertices(run); }
-};
-
 // Exact bounds of float32 positions, as glTF's accessor min/max must be, and of the texture
 // coordinates (Draco's quantization grid).
 struct Bounds {
@@ -89,11 +74,35 @@ struct Bounds {
   std::array<float, 2> uv_max{-std::numeric_limits<float>::infinity(),
                               -std::numeric_limits<float>::infinity()};
   void add(std::span<const FloatVertex> run);
+  // The bounds of both, as add() of this run and then of the other's would give: the min and
+  // max of a coordinate keep the first of equal values (-0 before +0), and this run comes first.
+  void add(const Bounds& later);
   // The bounds as the lanes of a whole FloatVertex (position, normal, uv; the normal's lanes
   // zero), for loops that take the min and max of all eight floats of each vertex at once; and
   // back, the normal's lanes dropped.
   void to_lanes(float lo[8], float hi[8]) const;
   void from_lanes(const float lo[8], const float hi[8]);
+};
+
+// Receives the vertices of the vertex pass, in index order, in runs.
+class VertexWriter {
+ public:
+  virtual ~VertexWriter() = default;
+  virtual void vertices(std::span<const FloatVertex> run) = 0;
+  // How FloatVertex::uv is to be given to this writer.
+  virtual UvOrigin uv_origin() const { return UvOrigin::kBottom; }
+  // A writer that stores each vertex as a record of a fixed size can have the workers of a
+  // parallel vertex pass encode them, so that its in-order part only writes bytes:
+  // record_bytes() is that size (0, the default: vertices() gets every run). encode_records()
+  // is then called on any thread, for a run at a time of one chunk of the pass; a writer that
+  // keeps bounds adds the run to the chunk's `bounds` there. records() gets, in order, each
+  // chunk's records and bounds. The workers keep no vertices beyond the run they encode, so a
+  // chunk costs its records only.
+  virtual std::size_t record_bytes() const { return 0; }
+  virtual void encode_records(std::span<const FloatVertex>, unsigned char*, Bounds&) const {}
+  virtual void records(const Bounds&, std::span<const unsigned char>) {
+    throw std::logic_error("records() of a writer without record_bytes()");
+  }
 };
 
 // Polls `cancelled` (which may be empty) and throws Interrupted when it says so.
