@@ -5,6 +5,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "util/cache_line.h"
 #include "util/cpu_features.h"
 #include "util/ordered_pipeline.h"
 
@@ -253,8 +254,8 @@ struct QuadBlock {
     std::uint32_t face;
     int begin, end;
   };
-  std::vector<Rows> rows;
-  std::vector<unsigned char> bytes;
+  CacheLineVector<Rows> rows;
+  CacheLineVector<unsigned char> bytes;
   int faces_begun = 0;
 };
 

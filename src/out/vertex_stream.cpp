@@ -8,6 +8,7 @@
 #include <string>
 
 #include "tess/parallel_tessellation.h"
+#include "util/cache_line.h"
 
 namespace fdtess {
 namespace {
@@ -32,7 +33,7 @@ class VertexRun {
   }
 
  private:
-  std::vector<FloatVertex> storage_;
+  CacheLineVector<FloatVertex> storage_;
   std::size_t size_ = 0;
 };
 
@@ -146,7 +147,7 @@ class OwnedSamples : public ChunkSink {
   std::size_t record_bytes_;
   std::size_t capacity_;
   VertexRun run_;  // the chunk's vertices, or with records one span's
-  std::vector<unsigned char> records_;
+  CacheLineVector<unsigned char> records_;
   std::size_t count_ = 0;  // records
   Bounds bounds_;
 };

@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "util/cache_line.h"
 #include "util/ordered_pipeline.h"
 
 namespace fdtess {
@@ -64,9 +65,9 @@ class RecordingSink : public ChunkSink {
     bool unit_normals;
   };
   std::size_t samples_;
-  std::vector<Event> events_;
-  std::vector<Vec3r> positions_, normals_;
-  std::vector<Vec2r> uvs_;
+  CacheLineVector<Event> events_;
+  CacheLineVector<Vec3r> positions_, normals_;
+  CacheLineVector<Vec2r> uvs_;
   bool has_normals_ = false, has_uvs_ = false;
 };
 

@@ -22,6 +22,18 @@ inline bool is_whole_patch(const FacePlan& plan) {
          plan.patches[0].j0 == 0 && plan.patches[0].size == plan.size;
 }
 
+// to = from, member by member: 32-byte moves of the aligned lanes. The plain assignment
+// compiles to `rep movsq`, whose start-up cost, once per row, was half of run_rows' own time
+// (perf annotate).
+inline void copy_row(const RowDifferences& from, RowDifferences& to) {
+#pragma GCC unroll 4
+  for (int k = 0; k < 4; ++k) to.position[k] = from.position[k];
+#pragma GCC unroll 3
+  for (int k = 0; k < 3; ++k) to.du[k] = from.du[k];
+#pragma GCC unroll 4
+  for (int k = 0; k < 4; ++k) to.dv[k] = from.dv[k];
+}
+
 class WholePatchEmitter {
  public:
   static constexpr int kMaxSamples = 1025;
@@ -63,7 +75,7 @@ void WholePatchEmitter::emit(const PlacedPatch& patch, int row_begin, int row_en
   int held = 0, first_held = row_begin;
   for (int j = 0; j < row_end; ++j) {
     if (j >= row_begin) {
-      rows_[held++] = starts_.d[0];
+      copy_row(starts_.d[0], rows_[held++]);
       if (held == 4) {
         flush(first_held, held, n + 1, out);
         held = 0;
