@@ -14,6 +14,15 @@
 // refused and mimalloc goes on with ordinary pages. Linking the library is what replaces malloc
 // and operator new for the whole process (CMakeLists.txt links it to the program only, not to
 // the test programs or bench/tessellate, which keep the system allocator).
+//
+// Freed memory is also kept, not handed back to the system after mimalloc's usual delay of
+// 25 ms (500 ms for whole segments). Reading and building the control mesh free arrays that the
+// next stage allocates again (vectors that grow, the soup once the mesh is built); handed
+// back, each page returns through a fresh page fault, which on a virtual machine is the
+// costliest part of the serial stages. Kept, a 200k-face run up to its first output takes
+// 7,420 page faults instead of 8,935 (perf stat, 10 runs each: 239 and 240 ms of CPU against
+// 355 and 257 ms, on a noisy machine), for 1.1 MiB more peak memory (84.3 MiB instead of 83.2).
+// A run ends when its output is written, so what it keeps is not held for long.
 #include "allocator.h"
 
 #if FDTESS_MIMALLOC
@@ -25,6 +34,9 @@ namespace fdtess::cli {
 void configure_allocator() {
 #if FDTESS_MIMALLOC
   mi_option_set_enabled(mi_option_large_os_pages, true);
+  constexpr long kKeepMilliseconds = 1000 * 1000;  // longer than the stages that reuse memory
+  mi_option_set(mi_option_decommit_delay, kKeepMilliseconds);
+  mi_option_set(mi_option_segment_decommit_delay, kKeepMilliseconds);
 #endif
 }
 
