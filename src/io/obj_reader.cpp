@@ -186,6 +186,7 @@ class ObjParser {
   }
   void parse_line(std::string_view line, std::size_t number);
   PolygonSoup finish(std::size_t lines);
+  void reserve_for(std::uintmax_t bytes);
 
  private:
   [[noreturn]] void fail(const std::string& message) const {
@@ -793,12 +794,28 @@ void drop_continuation(std::string& line) {
   line.back() = ' ';  // the backslash separates fields like a space
 }
 
-}  // namespace
+// Reserves the arrays for a file of `bytes` as if it held a vertex and a quad per kBytesPerPair
+// bytes (a plain quad mesh has about 60): each array is then allocated once instead of
+// growing by copies, whose fresh pages were two thirds of the page faults of reading and
+// building a 200k-face mesh (perf record -e page-faults). Memory that is reserved and never
+// used costs address space only. Capped, so that a huge file asks for no more than a few GiB
+// up front; beyond that the arrays grow as usual.
+void ObjParser::reserve_for(std::uintmax_t bytes) {
+  constexpr std::uintmax_t kBytesPerPair = 48, kMostReserved = std::uintmax_t{1} << 26;
+  const auto count = static_cast<std::size_t>(std::min(bytes / kBytesPerPair, kMostReserved));
+  soup_.positions.reserve(count);
+  soup_.face_vertices.reserve(4 * count);
+  soup_.face_offsets.reserve(count + 1);
+  soup_.face_origin.reserve(count);
+}
 
-PolygonSoup read_obj(std::istream& in, const std::string& source_name, const ObjOptions& options) {
+// read_obj, with the size of the input when it is known (0: not known).
+PolygonSoup read_obj_of_size(std::istream& in, const std::string& source_name, const ObjOptions& options,
+                             std::uintmax_t bytes) {
   const std::string file = message_name(source_name);
   LineReader reader(in, file);
   ObjParser parser(source_name, options);
+  parser.reserve_for(bytes);
   std::string joined;
   std::string_view line;
   while (reader.next(line)) {
@@ -818,6 +835,12 @@ PolygonSoup read_obj(std::istream& in, const std::string& source_name, const Obj
   return parser.finish(reader.number());
 }
 
+}  // namespace
+
+PolygonSoup read_obj(std::istream& in, const std::string& source_name, const ObjOptions& options) {
+  return read_obj_of_size(in, source_name, options, 0);
+}
+
 PolygonSoup read_obj_file(const std::string& path, const ObjOptions& options) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
@@ -825,7 +848,8 @@ PolygonSoup read_obj_file(const std::string& path, const ObjOptions& options) {
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
-  return read_obj(in, path, options);
+  const std::uintmax_t size = std::filesystem::is_regular_file(path, ec) ? std::filesystem::file_size(path, ec) : 0;
+  return read_obj_of_size(in, path, options, ec ? 0 : size);
 }
 
 }  // namespace fdtess
