@@ -11,6 +11,7 @@
 // is_polygon_soup_a_polygon_mesh cross-checks our analysis (CMakeLists.txt).
 #include "mesh/control_mesh.h"
 
+#include <boost/range/iterator_range.hpp>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 
@@ -533,6 +534,19 @@ Polygons polygons_of(const PolygonSoup& soup) {
   return polygons;
 }
 
+// A face's corners as a range CGAL takes (Boost.Range: std::span is not one in C++20).
+using FaceView = boost::iterator_range<const std::uint32_t*>;
+
+std::vector<FaceView> face_views(const PolygonSoup& soup) {
+  std::vector<FaceView> faces;
+  faces.reserve(soup.faces());
+  for (std::size_t f = 0; f < soup.faces(); ++f) {
+    const std::span<const std::uint32_t> c = corners_of(soup, f);
+    faces.emplace_back(c.data(), c.data() + c.size());
+  }
+  return faces;
+}
+
 struct ReversalRecorder : PMP::Default_orientation_visitor {
   std::vector<std::uint8_t>* reversed = nullptr;
   void polygon_orientation_reversed(std::size_t p) { (*reversed)[p] ^= 1; }
@@ -601,7 +615,6 @@ ControlMesh build_control_mesh(PolygonSoup soup, const ControlMeshOptions& optio
     for (const Vec3d& x : soup.positions) p.emplace_back(x[0], x[1], x[2]);
     return p;
   }();
-  Polygons polygons = polygons_of(soup);
   if (a.topology.misoriented_faces > 0) {
     if (!options.repair) {
       const auto f = static_cast<std::size_t>(
@@ -609,13 +622,17 @@ ControlMesh build_control_mesh(PolygonSoup soup, const ControlMeshOptions& optio
       throw InputError(file_of(soup), face_label(soup, f),
                        "face is oriented against its neighbours (repairs are off)");
     }
-    orient(soup, points, polygons, a, cm);
+    Polygons polygons = polygons_of(soup);
+    orient(soup, points, polygons, a, cm);  // and the soup's corners with them
   }
+  // CGAL reads the faces straight from the soup's corner lists: a vector per face would be a
+  // heap block per face, all fresh memory, copied once and then freed.
+  const std::vector<FaceView> faces = face_views(soup);
 #if FDTESS_CGAL_CROSS_CHECK
-  if (!PMP::is_polygon_soup_a_polygon_mesh(polygons))
+  if (!PMP::is_polygon_soup_a_polygon_mesh(faces))
     throw std::logic_error("soup passed the analysis but CGAL rejects it as a polygon mesh");
 #endif
-  PMP::polygon_soup_to_polygon_mesh(points, polygons, cm.mesh);
+  PMP::polygon_soup_to_polygon_mesh(points, faces, cm.mesh);
   if (cm.mesh.number_of_faces() != soup.faces() ||
       cm.mesh.number_of_vertices() != soup.positions.size())
     throw std::logic_error("CGAL did not build every face of a manifold soup");
