@@ -22,7 +22,8 @@ struct CacheLineAllocator {
   template <class U>
   CacheLineAllocator(const CacheLineAllocator<U>&) {}
   T* allocate(std::size_t n) { return static_cast<T*>(::operator new(bytes(n), std::align_val_t{kCacheLine})); }
-  void deallocate(T* p, std::size_t n) { ::operator delete(p, bytes(n), std::align_val_t{kCacheLine}); }
+  // The unsized delete: Clang declares the sized one only with -fsized-deallocation.
+  void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t{kCacheLine}); }
   static std::size_t bytes(std::size_t n) { return (n * sizeof(T) + kCacheLine - 1) / kCacheLine * kCacheLine; }
   friend bool operator==(const CacheLineAllocator&, const CacheLineAllocator&) { return true; }
 };
