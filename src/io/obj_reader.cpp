@@ -843,12 +843,14 @@ PolygonSoup read_obj(std::istream& in, const std::string& source_name, const Obj
 
 PolygonSoup read_obj_file(const std::string& path, const ObjOptions& options) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (std::filesystem::is_directory(status)) {
     throw InputError(path, "", std::string("cannot open: ") + std::strerror(EISDIR));
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
-  const std::uintmax_t size = std::filesystem::is_regular_file(path, ec) ? std::filesystem::file_size(path, ec) : 0;
+  // The size only sizes the reservation: a pipe or a device reads with none.
+  const std::uintmax_t size = std::filesystem::is_regular_file(status) ? std::filesystem::file_size(path, ec) : 0;
   return read_obj_of_size(in, path, options, ec ? 0 : size);
 }
 

@@ -126,18 +126,15 @@ void write_vertex_records(ByteStream& out, std::span<const FloatVertex> run, boo
 }
 
 void BinaryVertexWriter::vertices(std::span<const FloatVertex> run) {
-#if FDTESS_X86_SIMD
-  if (out_ && !uvs_ && has_avx2()) {
-    Bounds& b = bounds;
-    // Captured by value: the byte stores may alias anything read through a reference.
-    extend_in_pieces(*out_, run.size(), kVertexBytes, [run, &b](unsigned char* p, std::size_t begin, std::size_t end) {
-      encode_records_by_overlap<true>(run.subspan(begin, end - begin), p, &b);
-    });
-    return;
-  }
-#endif
-  bounds.add(run);
-  if (out_) write_vertex_records(*out_, run, uvs_);
+  if (!out_) return bounds.add(run);
+  // Encoded piece by piece in place, as the workers of a parallel pass encode a chunk; bounds
+  // added piece by piece are those of the whole run. Captured by value: the byte stores may
+  // alias anything read through a reference.
+  const BinaryVertexWriter* writer = this;
+  Bounds* b = &bounds;
+  extend_in_pieces(*out_, run.size(), vertex_bytes(uvs_), [run, writer, b](unsigned char* p, std::size_t begin, std::size_t end) {
+    writer->encode_records(run.subspan(begin, end - begin), p, *b);
+  });
 }
 
 void BinaryVertexWriter::encode_records(std::span<const FloatVertex> run, unsigned char* out, Bounds& chunk) const {

@@ -60,7 +60,7 @@ class SelectingSink : public SampleSink {
     run_.append(s, import_ ? LatticeNumbering::elements_in_row(import_, n, s.row) : numbering_.owned_in_row(s.face, s.row),
                 n, out_.uv_origin());
   }
-  // Vertices selected elsewhere (OwnedSamples), after those held: as vertices, or as `count`
+  // Vertices selected elsewhere (OwnedChunk), after those held: as vertices, or as `count`
   // records with their bounds when the writer has records encoded on the workers.
   void pass_on(std::span<const FloatVertex> run) {
     flush();
@@ -93,60 +93,82 @@ class SelectingSink : public SampleSink {
 };
 
 // SelectingSink's work for the faces of the range, done on a worker thread for one chunk of
-// rows: the owned samples, as floats, in order; or, for a writer with records, their records
-// and bounds, each span's floats converted into a buffer of one row and encoded from there, so
-// that a chunk's footprint in the core's cache is its records alone. Progress and cancellation
-// are the caller's, in chunk order (faces_begun).
-class OwnedSamples : public ChunkSink {
+// rows. Progress and cancellation are the caller's, in chunk order (faces_begun).
+class OwnedChunk : public ChunkSink {
  public:
-  // `capacity`: at least the samples of a chunk.
-  OwnedSamples(const LatticeNumbering& numbering, std::size_t capacity, const VertexWriter& writer)
-      : numbering_(numbering), writer_(writer), origin_(writer.uv_origin()), record_bytes_(writer.record_bytes()),
-        capacity_(capacity), run_(record_bytes_ > 0 ? static_cast<std::size_t>(numbering.size()) + 1 : capacity),
-        records_(capacity * record_bytes_) {}
-  void clear() override {
-    run_.clear();
-    count_ = 0;
-    bounds_ = Bounds{};
-    faces_begun = 0;
-  }
+  explicit OwnedChunk(const LatticeNumbering& numbering) : numbering_(numbering) {}
   void begin_face(std::uint32_t face, int size) override {
     if (size != numbering_.size() || !numbering_.range().contains(face))
       throw std::logic_error("tessellator and numbering disagree on face " + std::to_string(face));
     ++faces_begun;
   }
-  void samples(const SampleSpan& s) override {
-    const LatticeNumbering::RowShare share = numbering_.owned_in_row(s.face, s.row);
-    if (record_bytes_ == 0) {
-      if (run_.room() < static_cast<std::size_t>(s.count)) throw std::logic_error("chunk past its sample budget");
-      run_.append(s, share, numbering_.size(), origin_);
-      return;
-    }
-    if (capacity_ - count_ < static_cast<std::size_t>(s.count)) throw std::logic_error("chunk past its sample budget");
+  // Hands the chunk on, in order.
+  virtual void pass_on(SelectingSink& sink) const = 0;
+
+  int faces_begun = 0;
+
+ protected:
+  static void check_room(std::size_t room, const SampleSpan& s) {
+    if (room < static_cast<std::size_t>(s.count)) throw std::logic_error("chunk past its sample budget");
+  }
+  const LatticeNumbering& numbering_;
+};
+
+// The owned samples of a chunk, as floats, in order: for a writer that takes vertices only.
+class OwnedVertices final : public OwnedChunk {
+ public:
+  // `capacity`: at least the samples of a chunk.
+  OwnedVertices(const LatticeNumbering& numbering, std::size_t capacity, UvOrigin origin)
+      : OwnedChunk(numbering), origin_(origin), run_(capacity) {}
+  void clear() override {
     run_.clear();
-    run_.append(s, share, numbering_.size(), origin_);
-    const std::span<const FloatVertex> kept = run_.vertices();
+    faces_begun = 0;
+  }
+  void samples(const SampleSpan& s) override {
+    check_room(run_.room(), s);
+    run_.append(s, numbering_.owned_in_row(s.face, s.row), numbering_.size(), origin_);
+  }
+  void pass_on(SelectingSink& sink) const override { sink.pass_on(run_.vertices()); }
+
+ private:
+  UvOrigin origin_;
+  VertexRun run_;
+};
+
+// The owned samples of a chunk as the writer's records, with their bounds: each span's floats
+// are converted into a buffer of one lattice row and encoded from there, so that a chunk's
+// footprint in the core's cache is its records alone.
+class OwnedRecords final : public OwnedChunk {
+ public:
+  // `capacity`: at least the samples of a chunk.
+  OwnedRecords(const LatticeNumbering& numbering, std::size_t capacity, const VertexWriter& writer)
+      : OwnedChunk(numbering), writer_(writer), origin_(writer.uv_origin()), record_bytes_(writer.record_bytes()),
+        capacity_(capacity), row_(static_cast<std::size_t>(numbering.size()) + 1), records_(capacity * record_bytes_) {}
+  void clear() override {
+    count_ = 0;
+    bounds_ = Bounds{};
+    faces_begun = 0;
+  }
+  void samples(const SampleSpan& s) override {
+    check_room(capacity_ - count_, s);
+    row_.clear();
+    check_room(row_.room(), s);
+    row_.append(s, numbering_.owned_in_row(s.face, s.row), numbering_.size(), origin_);
+    const std::span<const FloatVertex> kept = row_.vertices();
     if (kept.empty()) return;
     writer_.encode_records(kept, records_.data() + count_ * record_bytes_, bounds_);
     count_ += kept.size();
   }
-  // Hands the chunk on, in order.
-  void pass_on(SelectingSink& sink) const {
-    if (record_bytes_ == 0)
-      sink.pass_on(run_.vertices());
-    else
-      sink.pass_on({records_.data(), count_ * record_bytes_}, bounds_, count_);
+  void pass_on(SelectingSink& sink) const override {
+    sink.pass_on({records_.data(), count_ * record_bytes_}, bounds_, count_);
   }
 
-  int faces_begun = 0;
-
  private:
-  const LatticeNumbering& numbering_;
   const VertexWriter& writer_;
   UvOrigin origin_;
   std::size_t record_bytes_;
   std::size_t capacity_;
-  VertexRun run_;  // the chunk's vertices, or with records one span's
+  VertexRun row_;  // one span's vertices
   CacheLineVector<unsigned char> records_;
   std::size_t count_ = 0;  // records
   Bounds bounds_;
@@ -161,11 +183,15 @@ void run_range_in_parallel(const Tessellator& tessellator, const LatticeNumberin
   // ones two workers wait on memory.
   options.samples_per_chunk = std::size_t{1} << 14;
   const std::size_t capacity = options.samples_per_chunk + numbering.size() + 1;
+  const bool records = writer.record_bytes() > 0;
   run_parallel_chunks(
       tessellator, options, numbering.range().first, numbering.range().last,
-      [&] { return std::make_unique<OwnedSamples>(numbering, capacity, writer); },
+      [&]() -> std::unique_ptr<ChunkSink> {
+        if (records) return std::make_unique<OwnedRecords>(numbering, capacity, writer);
+        return std::make_unique<OwnedVertices>(numbering, capacity, writer.uv_origin());
+      },
       [&](ChunkSink& chunk) {
-        const auto& owned = static_cast<const OwnedSamples&>(chunk);
+        const auto& owned = static_cast<const OwnedChunk&>(chunk);
         for (int f = 0; f < owned.faces_begun; ++f) check_cancelled(cancelled);
         owned.pass_on(sink);
       });
