@@ -293,6 +293,12 @@ Tessellator::PatchCounts Tessellator::patch_counts() const {
   ControlGrid grid;
   VertexRing ring;
   for (std::size_t f = 0; f < faces(); ++f) {
+    // The run's own test first (TessellationWorker::run_rows): most faces pass it, at a
+    // fraction of the cost of gathering their neighbourhood.
+    if (gatherer.gather_interior_regular(FaceIndex(static_cast<std::uint32_t>(f)), grid)) {
+      ++counts.regular;
+      continue;
+    }
     const int quad = gatherer.gather(FaceIndex(static_cast<std::uint32_t>(f)), neighbourhood);
     if (gather_regular_patch(neighbourhood, quad, options_.boundary, grid, ring))
       ++counts.regular;
