@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -190,6 +191,52 @@ TEST(ControlMesh, RejectsTwoFansOfFacesTouchingAtOneVertex) {
       {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}}, {{0, 1, 2}, {0, 3, 4}});
   EXPECT_EQ(message_of(soup),
             "shape.obj:vertex 0: non-manifold (2 separate fans of faces: line 1, line 2)");
+}
+
+// Vertex 0 at the apex of `fans` cones of `triangles` triangles each (closed around the apex,
+// open at the rim), their faces interleaved in face order: triangle i of every cone, then
+// triangle i + 1 of every cone.
+PolygonSoup cones_sharing_an_apex(int fans, int triangles) {
+  std::vector<Vec3d> positions{{0, 0, 0}};
+  Faces faces;
+  for (int c = 0; c < fans; ++c)
+    for (int i = 0; i < triangles; ++i) {
+      const double a = 2 * 3.141592653589793 * i / triangles;
+      positions.push_back({std::cos(a), std::sin(a), 1.0 + c});
+    }
+  auto rim = [&](int c, int i) { return static_cast<std::uint32_t>(1 + c * triangles + i % triangles); };
+  for (int i = 0; i < triangles; ++i)
+    for (int c = 0; c < fans; ++c) faces.push_back({0, rim(c, i), rim(c, i + 1)});
+  return make_soup(std::move(positions), faces);
+}
+
+TEST(ControlMesh, NamesEachFanAtAVertexByItsFirstFaceWhateverTheVertexDegree) {
+  // Stars of 6, 64 and 80 corners, and of 99 in three fans: the small and the large take
+  // different paths through the analysis, and must agree.
+  for (const auto& [fans, triangles] : {std::pair{2, 3}, {2, 32}, {2, 40}, {3, 33}}) {
+    const SoupTopology t = analyse_soup_topology(cones_sharing_an_apex(fans, triangles));
+    ASSERT_EQ(t.non_manifold_vertices.size(), 1u) << fans << " x " << triangles;
+    EXPECT_EQ(t.non_manifold_vertices[0].vertex, 0u);
+    std::vector<std::uint32_t> first_faces;
+    for (int c = 0; c < fans; ++c) first_faces.push_back(static_cast<std::uint32_t>(c));
+    EXPECT_EQ(t.non_manifold_vertices[0].fan_faces, first_faces) << fans << " x " << triangles;
+  }
+  for (const int triangles : {3, 64, 70})
+    EXPECT_TRUE(analyse_soup_topology(cones_sharing_an_apex(1, triangles)).non_manifold_vertices.empty())
+        << triangles;
+}
+
+TEST(ControlMesh, TheAnalysisOnTwoThreadsRejectsWhatItRejectsOnOne) {
+  for (const char* name : {"catmark_val2_nonman.obj", "catmark_nonman_verts.obj", "draco_non_manifold_wrap.obj"}) {
+    const PolygonSoup soup = read_test_mesh(name);
+    const std::string one = message_of(soup);
+    EXPECT_NE(one, "(no error)") << name;
+    EXPECT_EQ(message_of(soup, {.threads = 2}), one) << name;
+  }
+  EXPECT_EQ(message_of(cones_sharing_an_apex(3, 40), {.threads = 2}), message_of(cones_sharing_an_apex(3, 40)));
+  const ControlMesh built = build_control_mesh(cube(), {.threads = 2});
+  EXPECT_EQ(built.mesh.number_of_faces(), 6u);
+  EXPECT_EQ(built.mesh.number_of_edges(), 12u);
 }
 
 TEST(ControlMesh, RejectsAOneSidedSurface) {

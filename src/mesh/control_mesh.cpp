@@ -12,10 +12,12 @@
 #include "mesh/control_mesh.h"
 
 #include <boost/range/iterator_range.hpp>
+#include <tbb/parallel_invoke.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 
 #include <algorithm>
+#include <bit>
 #include <numeric>
 #include <span>
 #include <stdexcept>
@@ -224,26 +226,34 @@ void find_duplicates(const PolygonSoup& soup, const std::vector<std::uint8_t>& d
   }
 }
 
+// The faces' edge uses, sorted by (key, face). A counting sort by the smaller vertex, straight
+// from the faces (a use list built first and then sorted would be a second 16 bytes per corner
+// of fresh memory, scattered into), keeps face order within a vertex's group; each group, about
+// a vertex's valence long, is then sorted by the larger vertex.
 std::vector<EdgeUse> collect_edge_uses(const PolygonSoup& soup,
                                        const std::vector<std::uint8_t>& degenerate,
                                        const std::vector<std::uint8_t>& duplicate) {
-  std::vector<EdgeUse> uses;
-  uses.reserve(soup.face_vertices.size());
-  for (std::size_t f = 0; f < soup.faces(); ++f) {
-    if (duplicate[f]) continue;
-    auto c = corners_of(soup, f);
-    for (std::size_t i = 0; i < c.size(); ++i) {
-      const std::uint32_t a = c[i], b = c[(i + 1) % c.size()];
-      if (a == b) continue;
-      const std::uint64_t key = (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
-      uses.push_back({key, static_cast<std::uint32_t>(f), a < b, degenerate[f] != 0});
+  auto for_each_use = [&](auto&& visit) {
+    for (std::size_t f = 0; f < soup.faces(); ++f) {
+      if (duplicate[f]) continue;
+      auto c = corners_of(soup, f);
+      for (std::size_t i = 0; i < c.size(); ++i) {
+        const std::uint32_t a = c[i], b = c[(i + 1) % c.size()];
+        if (a != b) visit(static_cast<std::uint32_t>(f), a, b);
+      }
     }
-  }
-  // Sorted by (key, face): grouped by the smaller vertex (uses come in face order, which the
-  // grouping keeps), then each group, about a vertex's valence long, by the larger one.
-  const std::vector<std::uint32_t> groups =
-      group_by(uses, soup.positions.size(), [](const EdgeUse& u) { return u.key >> 32; });
-  for (std::size_t g = 0; g + 1 < groups.size(); ++g)
+  };
+  const std::size_t nv = soup.positions.size();
+  std::vector<std::uint32_t> groups(nv + 1, 0);
+  for_each_use([&](std::uint32_t, std::uint32_t a, std::uint32_t b) { ++groups[std::min(a, b) + 1]; });
+  std::partial_sum(groups.begin(), groups.end(), groups.begin());
+  std::vector<EdgeUse> uses(groups[nv]);
+  std::vector<std::uint32_t> fill(groups.begin(), groups.end() - 1);
+  for_each_use([&](std::uint32_t f, std::uint32_t a, std::uint32_t b) {
+    const std::uint64_t key = (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
+    uses[fill[std::min(a, b)]++] = {key, f, a < b, degenerate[f] != 0};
+  });
+  for (std::size_t g = 0; g < nv; ++g)
     stable_sort_group(uses.begin() + groups[g], uses.begin() + groups[g + 1],
                       [](const EdgeUse& x, const EdgeUse& y) { return x.key < y.key; });
   return uses;
@@ -280,20 +290,88 @@ void analyse_edges(const std::vector<EdgeUse>& uses, Analysis& a,
   }
 }
 
+// A face's corner at a vertex: the face and the corner's two neighbours along it.
+struct FanCorner {
+  std::uint32_t face, prev, next;
+};
+
+// Appends the face of each fan's first corner, in corner order, where a fan is the corners of
+// one vertex connected through the edges they share there (a shared neighbour). Stars of up to
+// 64 corners, every vertex of an ordinary mesh, take a flood fill over bit masks; larger ones
+// sort their neighbours.
+class FanFinder {
+ public:
+  void fans(std::span<const FanCorner> star, std::vector<std::uint32_t>& fan_faces) {
+    if (star.size() <= 64)
+      fans_by_masks(star, fan_faces);
+    else
+      fans_by_sorting(star, fan_faces);
+  }
+
+ private:
+  static void fans_by_masks(std::span<const FanCorner> star, std::vector<std::uint32_t>& fan_faces) {
+    const std::size_t k = star.size();
+    std::uint64_t touches[64];
+    for (std::size_t i = 0; i < k; ++i) {
+      touches[i] = std::uint64_t{1} << i;
+      for (std::size_t j = 0; j < i; ++j) {
+        const FanCorner &x = star[i], &y = star[j];
+        if (x.prev == y.prev || x.prev == y.next || x.next == y.prev || x.next == y.next) {
+          touches[i] |= std::uint64_t{1} << j;
+          touches[j] |= std::uint64_t{1} << i;
+        }
+      }
+    }
+    const std::uint64_t all = k == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << k) - 1;
+    for (std::uint64_t reached = 0; reached != all;) {
+      const int first = std::countr_zero(~reached);  // the lowest corner of a new fan
+      fan_faces.push_back(star[static_cast<std::size_t>(first)].face);
+      std::uint64_t fan = std::uint64_t{1} << first, grown = 0;
+      while (grown != fan) {
+        grown = fan;
+        for (std::uint64_t rest = fan; rest; rest &= rest - 1) fan |= touches[std::countr_zero(rest)];
+      }
+      reached |= fan;
+    }
+  }
+
+  void fans_by_sorting(std::span<const FanCorner> star, std::vector<std::uint32_t>& fan_faces) {
+    const auto k = static_cast<std::uint32_t>(star.size());
+    by_neighbour_.clear();
+    for (std::uint32_t i = 0; i < k; ++i) {
+      by_neighbour_.push_back({star[i].prev, i});
+      by_neighbour_.push_back({star[i].next, i});
+    }
+    std::sort(by_neighbour_.begin(), by_neighbour_.end());
+    sets_.reset(k);
+    for (std::size_t i = 1; i < by_neighbour_.size(); ++i)
+      if (by_neighbour_[i].first == by_neighbour_[i - 1].first)
+        sets_.unite(by_neighbour_[i].second, by_neighbour_[i - 1].second, 0);
+    seen_.assign(k, 0);
+    for (std::uint32_t i = 0; i < k; ++i) {
+      const std::uint32_t root = sets_.find(i).first;
+      if (!seen_[root]) fan_faces.push_back(star[i].face);
+      seen_[root] = 1;
+    }
+  }
+
+  // Scratch for one star at a time, reused.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> by_neighbour_;  // (neighbour, corner)
+  ParitySets sets_{0};
+  std::vector<std::uint8_t> seen_;
+};
+
 // Vertex links: a vertex is manifold when its faces form one fan, i.e. are connected through
 // the edges they share at the vertex.
 void analyse_vertex_fans(const PolygonSoup& soup, const std::vector<std::uint8_t>& skip,
-                         SoupTopology& t) {
+                         std::vector<NonManifoldVertex>& non_manifold) {
   const std::size_t nv = soup.positions.size();
-  struct Corner {
-    std::uint32_t face, prev, next;
-  };
   std::vector<std::uint32_t> offset(nv + 1, 0);
   for (std::size_t f = 0; f < soup.faces(); ++f)
     if (!skip[f])
       for (std::uint32_t v : corners_of(soup, f)) ++offset[v + 1];
   std::partial_sum(offset.begin(), offset.end(), offset.begin());
-  std::vector<Corner> around(offset[nv]);
+  std::vector<FanCorner> around(offset[nv]);
   std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1);
   for (std::size_t f = 0; f < soup.faces(); ++f) {
     if (skip[f]) continue;
@@ -302,32 +380,15 @@ void analyse_vertex_fans(const PolygonSoup& soup, const std::vector<std::uint8_t
       around[fill[c[i]]++] = {static_cast<std::uint32_t>(f), c[(i + c.size() - 1) % c.size()],
                               c[(i + 1) % c.size()]};
   }
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> by_neighbour;  // (neighbour, corner)
-  // Scratch for one vertex at a time, reused.
-  ParitySets fans(0);
-  std::vector<std::uint8_t> seen;
+  FanFinder finder;
   std::vector<std::uint32_t> fan_faces;
   for (std::size_t v = 0; v < nv; ++v) {
     const std::uint32_t k = offset[v + 1] - offset[v];
     if (k < 2) continue;
-    by_neighbour.clear();
-    for (std::uint32_t i = 0; i < k; ++i) {
-      by_neighbour.push_back({around[offset[v] + i].prev, i});
-      by_neighbour.push_back({around[offset[v] + i].next, i});
-    }
-    std::sort(by_neighbour.begin(), by_neighbour.end());
-    fans.reset(k);
-    for (std::size_t i = 1; i < by_neighbour.size(); ++i)
-      if (by_neighbour[i].first == by_neighbour[i - 1].first)
-        fans.unite(by_neighbour[i].second, by_neighbour[i - 1].second, 0);
     fan_faces.clear();
-    seen.assign(k, 0);
-    for (std::uint32_t i = 0; i < k; ++i) {  // corners are in face order: first face per fan
-      const std::uint32_t root = fans.find(i).first;
-      if (!seen[root]) fan_faces.push_back(around[offset[v] + i].face);
-      seen[root] = 1;
-    }
-    if (fan_faces.size() > 1) t.non_manifold_vertices.push_back({static_cast<std::uint32_t>(v), fan_faces});
+    // Corners are in face order, so each fan is named by its first face.
+    finder.fans({around.data() + offset[v], k}, fan_faces);
+    if (fan_faces.size() > 1) non_manifold.push_back({static_cast<std::uint32_t>(v), fan_faces});
   }
 }
 
@@ -371,7 +432,18 @@ void choose_flips(const PolygonSoup& soup, const std::vector<std::uint8_t>& skip
   list = std::move(unique);
 }
 
-Analysis analyse(const PolygonSoup& soup) {
+// Runs both, on two threads when `threads` allows.
+template <class A, class B>
+void run_both(int threads, A&& a, B&& b) {
+  if (threads > 1) {
+    tbb::parallel_invoke(a, b);
+  } else {
+    a();
+    b();
+  }
+}
+
+Analysis analyse(const PolygonSoup& soup, int threads = 1) {
   check_indices(soup);
   const std::size_t nf = soup.faces();
   Analysis a;
@@ -392,18 +464,23 @@ Analysis analyse(const PolygonSoup& soup) {
   t.vertices = static_cast<std::size_t>(std::count(referenced.begin(), referenced.end(), 1));
   t.unreferenced_vertices = soup.positions.size() - t.vertices;
 
+  // The edges and the vertex fans read the soup and write apart: the fans only their list.
   ParitySets components(nf), orientation(nf);  // components only ever join with parity 0
-  std::vector<std::uint32_t> valence(soup.positions.size(), 0);
-  analyse_edges(collect_edge_uses(soup, degenerate, duplicate), a, components, orientation,
-                valence);
-  for (std::size_t v = 0; v < valence.size(); ++v)
-    if (referenced[v]) ++t.valence_histogram[valence[v]];
-  std::vector<std::uint8_t> is_root(nf, 0);
-  for (std::uint32_t f = 0; f < nf; ++f)
-    if (!duplicate[f]) is_root[components.find(f).first] = 1;
-  t.components = static_cast<std::size_t>(std::count(is_root.begin(), is_root.end(), 1));
-
-  analyse_vertex_fans(soup, skip, t);
+  std::vector<NonManifoldVertex> non_manifold_vertices;
+  run_both(
+      threads,
+      [&] {
+        std::vector<std::uint32_t> valence(soup.positions.size(), 0);
+        analyse_edges(collect_edge_uses(soup, degenerate, duplicate), a, components, orientation, valence);
+        for (std::size_t v = 0; v < valence.size(); ++v)
+          if (referenced[v]) ++t.valence_histogram[valence[v]];
+        std::vector<std::uint8_t> is_root(nf, 0);
+        for (std::uint32_t f = 0; f < nf; ++f)
+          if (!duplicate[f]) is_root[components.find(f).first] = 1;
+        t.components = static_cast<std::size_t>(std::count(is_root.begin(), is_root.end(), 1));
+      },
+      [&] { analyse_vertex_fans(soup, skip, non_manifold_vertices); });
+  t.non_manifold_vertices = std::move(non_manifold_vertices);
   choose_flips(soup, skip, orientation, a);
   return a;
 }
@@ -596,7 +673,7 @@ std::vector<std::string> describe_soup_problems(const PolygonSoup& soup,
 }
 
 ControlMesh build_control_mesh(PolygonSoup soup, const ControlMeshOptions& options) {
-  Analysis a = analyse(soup);
+  Analysis a = analyse(soup, options.threads);
   throw_first_problem(soup, a.topology);
   if (soup.faces() == 0) throw InputError(file_of(soup), "", "no faces: nothing to subdivide");
   ControlMesh cm;
@@ -607,7 +684,7 @@ ControlMesh build_control_mesh(PolygonSoup soup, const ControlMeshOptions& optio
                        "face repeats " + face_label(soup, a.duplicate_of[0]) +
                            " exactly (repairs are off)");
     remove_duplicates(soup, a, cm);
-    a = analyse(soup);  // faces are renumbered
+    a = analyse(soup, options.threads);  // faces are renumbered
   }
   const std::vector<Point3> points = [&] {
     std::vector<Point3> p;

@@ -30,6 +30,13 @@ std::vector<HalfedgeIndex> corner_halfedges(const ControlMesh& c, std::size_t f)
   return h;
 }
 
+// corner_halfedges(c, f)[0], without the others.
+HalfedgeIndex first_corner_halfedge(const ControlMesh& c, std::size_t f) {
+  const auto& s = c.soup;
+  const std::size_t base = s.face_offsets[f];
+  return halfedge_between(c.mesh, VertexIndex(s.face_vertices[base]), VertexIndex(s.face_vertices[base + 1]));
+}
+
 Vec3r face_centroid(const SurfaceMesh& m, FaceIndex f) {
   Vec3r sum{};
   int n = 0;
@@ -153,7 +160,7 @@ QuadMesh copy_quads(const ControlMesh& control, CreaseTables&& tables) {
   q.base_face.resize(nf);
   q.sub_face.assign(nf, 0);
   for (std::size_t f = 0; f < nf; ++f) {
-    q.first_halfedge[f] = corner_halfedges(control, f)[0];
+    q.first_halfedge[f] = first_corner_halfedge(control, f);
     q.base_face[f] = static_cast<std::uint32_t>(f);
   }
   return q;
