@@ -122,7 +122,7 @@ int run_tessellate(const TessellateOptions& options) {
   say(options, "read " + display_name(options.input) + ": " + std::to_string(soup.faces()) +
                    " faces (" + seconds_text(start) + ")");
   const auto build_start = std::chrono::steady_clock::now();
-  const ControlMesh control = build_control_mesh(std::move(soup), {.threads = options.threads});
+  const ControlMesh control = build_control_mesh(std::move(soup));
   const std::string build_seconds = seconds_text(build_start);
 
   TessellationOptions tess;

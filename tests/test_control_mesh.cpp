@@ -226,19 +226,6 @@ TEST(ControlMesh, NamesEachFanAtAVertexByItsFirstFaceWhateverTheVertexDegree) {
         << triangles;
 }
 
-TEST(ControlMesh, TheAnalysisOnTwoThreadsRejectsWhatItRejectsOnOne) {
-  for (const char* name : {"catmark_val2_nonman.obj", "catmark_nonman_verts.obj", "draco_non_manifold_wrap.obj"}) {
-    const PolygonSoup soup = read_test_mesh(name);
-    const std::string one = message_of(soup);
-    EXPECT_NE(one, "(no error)") << name;
-    EXPECT_EQ(message_of(soup, {.threads = 2}), one) << name;
-  }
-  EXPECT_EQ(message_of(cones_sharing_an_apex(3, 40), {.threads = 2}), message_of(cones_sharing_an_apex(3, 40)));
-  const ControlMesh built = build_control_mesh(cube(), {.threads = 2});
-  EXPECT_EQ(built.mesh.number_of_faces(), 6u);
-  EXPECT_EQ(built.mesh.number_of_edges(), 12u);
-}
-
 TEST(ControlMesh, RejectsAOneSidedSurface) {
   // A Moebius strip of four quads: the last one joins the first with a half twist.
   const PolygonSoup soup = make_soup(

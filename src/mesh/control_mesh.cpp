@@ -12,7 +12,6 @@
 #include "mesh/control_mesh.h"
 
 #include <boost/range/iterator_range.hpp>
-#include <tbb/parallel_invoke.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 
@@ -432,18 +431,7 @@ void choose_flips(const PolygonSoup& soup, const std::vector<std::uint8_t>& skip
   list = std::move(unique);
 }
 
-// Runs both, on two threads when `threads` allows.
-template <class A, class B>
-void run_both(int threads, A&& a, B&& b) {
-  if (threads > 1) {
-    tbb::parallel_invoke(a, b);
-  } else {
-    a();
-    b();
-  }
-}
-
-Analysis analyse(const PolygonSoup& soup, int threads = 1) {
+Analysis analyse(const PolygonSoup& soup) {
   check_indices(soup);
   const std::size_t nf = soup.faces();
   Analysis a;
@@ -464,23 +452,18 @@ Analysis analyse(const PolygonSoup& soup, int threads = 1) {
   t.vertices = static_cast<std::size_t>(std::count(referenced.begin(), referenced.end(), 1));
   t.unreferenced_vertices = soup.positions.size() - t.vertices;
 
-  // The edges and the vertex fans read the soup and write apart: the fans only their list.
   ParitySets components(nf), orientation(nf);  // components only ever join with parity 0
-  std::vector<NonManifoldVertex> non_manifold_vertices;
-  run_both(
-      threads,
-      [&] {
-        std::vector<std::uint32_t> valence(soup.positions.size(), 0);
-        analyse_edges(collect_edge_uses(soup, degenerate, duplicate), a, components, orientation, valence);
-        for (std::size_t v = 0; v < valence.size(); ++v)
-          if (referenced[v]) ++t.valence_histogram[valence[v]];
-        std::vector<std::uint8_t> is_root(nf, 0);
-        for (std::uint32_t f = 0; f < nf; ++f)
-          if (!duplicate[f]) is_root[components.find(f).first] = 1;
-        t.components = static_cast<std::size_t>(std::count(is_root.begin(), is_root.end(), 1));
-      },
-      [&] { analyse_vertex_fans(soup, skip, non_manifold_vertices); });
-  t.non_manifold_vertices = std::move(non_manifold_vertices);
+  std::vector<std::uint32_t> valence(soup.positions.size(), 0);
+  analyse_edges(collect_edge_uses(soup, degenerate, duplicate), a, components, orientation,
+                valence);
+  for (std::size_t v = 0; v < valence.size(); ++v)
+    if (referenced[v]) ++t.valence_histogram[valence[v]];
+  std::vector<std::uint8_t> is_root(nf, 0);
+  for (std::uint32_t f = 0; f < nf; ++f)
+    if (!duplicate[f]) is_root[components.find(f).first] = 1;
+  t.components = static_cast<std::size_t>(std::count(is_root.begin(), is_root.end(), 1));
+
+  analyse_vertex_fans(soup, skip, t.non_manifold_vertices);
   choose_flips(soup, skip, orientation, a);
   return a;
 }
@@ -673,7 +656,7 @@ std::vector<std::string> describe_soup_problems(const PolygonSoup& soup,
 }
 
 ControlMesh build_control_mesh(PolygonSoup soup, const ControlMeshOptions& options) {
-  Analysis a = analyse(soup, options.threads);
+  Analysis a = analyse(soup);
   throw_first_problem(soup, a.topology);
   if (soup.faces() == 0) throw InputError(file_of(soup), "", "no faces: nothing to subdivide");
   ControlMesh cm;
@@ -684,7 +667,7 @@ ControlMesh build_control_mesh(PolygonSoup soup, const ControlMeshOptions& optio
                        "face repeats " + face_label(soup, a.duplicate_of[0]) +
                            " exactly (repairs are off)");
     remove_duplicates(soup, a, cm);
-    a = analyse(soup, options.threads);  // faces are renumbered
+    a = analyse(soup);  // faces are renumbered
   }
   const std::vector<Point3> points = [&] {
     std::vector<Point3> p;

@@ -43,8 +43,6 @@ struct ControlMeshOptions {
   // inconsistent orientation). Each repair is listed in ControlMesh::repairs. When false, a soup
   // that would need a repair is rejected.
   bool repair = true;
-  // Threads the analysis may use (the mesh is the same for every count).
-  int threads = 1;
 };
 
 struct ControlMesh {
