@@ -135,40 +135,51 @@ class OwnedVertices final : public OwnedChunk {
   VertexRun run_;
 };
 
-// The owned samples of a chunk as the writer's records, with their bounds: each span's floats
-// are converted into a buffer of one lattice row and encoded from there, so that a chunk's
-// footprint in the core's cache is its records alone.
+// The owned samples of a chunk as the writer's records, with their bounds. The floats wait in
+// a buffer of a few rows that stays in the core's first-level cache, and are encoded from there
+// whenever it fills, and at the chunk's end: a chunk's footprint is then its records alone,
+// and the encoder's set-up comes once per buffer rather than once per span.
 class OwnedRecords final : public OwnedChunk {
  public:
   // `capacity`: at least the samples of a chunk.
   OwnedRecords(const LatticeNumbering& numbering, std::size_t capacity, const VertexWriter& writer)
       : OwnedChunk(numbering), writer_(writer), origin_(writer.uv_origin()), record_bytes_(writer.record_bytes()),
-        capacity_(capacity), row_(static_cast<std::size_t>(numbering.size()) + 1), records_(capacity * record_bytes_) {}
+        capacity_(capacity),
+        pending_(std::max<std::size_t>(kPendingVertices, static_cast<std::size_t>(numbering.size()) + 1)),
+        records_(capacity * record_bytes_) {}
   void clear() override {
+    pending_.clear();
     count_ = 0;
     bounds_ = Bounds{};
     faces_begun = 0;
   }
   void samples(const SampleSpan& s) override {
-    check_room(capacity_ - count_, s);
-    row_.clear();
-    check_room(row_.room(), s);
-    row_.append(s, numbering_.owned_in_row(s.face, s.row), numbering_.size(), origin_);
-    const std::span<const FloatVertex> kept = row_.vertices();
-    if (kept.empty()) return;
-    writer_.encode_records(kept, records_.data() + count_ * record_bytes_, bounds_);
-    count_ += kept.size();
+    if (pending_.room() < static_cast<std::size_t>(s.count)) encode_pending();
+    check_room(capacity_ - count_ - pending_.vertices().size(), s);
+    pending_.append(s, numbering_.owned_in_row(s.face, s.row), numbering_.size(), origin_);
   }
+  void end_chunk() override { encode_pending(); }
   void pass_on(SelectingSink& sink) const override {
+    if (!pending_.vertices().empty()) throw std::logic_error("chunk passed on before its end");
     sink.pass_on({records_.data(), count_ * record_bytes_}, bounds_, count_);
   }
 
  private:
+  // 16 KiB of floats: a few rows at the depths where rows are short, one row (the least that
+  // fits a span) beyond.
+  static constexpr std::size_t kPendingVertices = 512;
+  void encode_pending() {
+    const std::span<const FloatVertex> kept = pending_.vertices();
+    if (kept.empty()) return;
+    writer_.encode_records(kept, records_.data() + count_ * record_bytes_, bounds_);
+    count_ += kept.size();
+    pending_.clear();
+  }
   const VertexWriter& writer_;
   UvOrigin origin_;
   std::size_t record_bytes_;
   std::size_t capacity_;
-  VertexRun row_;  // one span's vertices
+  VertexRun pending_;  // owned samples not yet encoded
   CacheLineVector<unsigned char> records_;
   std::size_t count_ = 0;  // records
   Bounds bounds_;

@@ -122,6 +122,7 @@ void run_parallel_chunks(const Tessellator& tessellator, const ParallelOptions& 
     while (source.next(chunk)) {
       chunk.sink->clear();
       for (const Band& b : chunk.bands) worker.run_rows(*chunk.sink, b.face, b.row_begin, b.row_end);
+      chunk.sink->end_chunk();
       finish(*chunk.sink);
     }
     return;
@@ -138,6 +139,7 @@ void run_parallel_chunks(const Tessellator& tessellator, const ParallelOptions& 
         if (!worker) worker = std::make_unique<TessellationWorker>(tessellator);
         chunk.sink->clear();
         for (const Band& b : chunk.bands) worker->run_rows(*chunk.sink, b.face, b.row_begin, b.row_end);
+        chunk.sink->end_chunk();
       },
       [&](Chunk& chunk) { finish(*chunk.sink); });
 }

@@ -33,6 +33,8 @@ inline void run_parallel(const Tessellator& tessellator, SampleSink& sink, const
 class alignas(kCacheLine) ChunkSink : public SampleSink {
  public:
   virtual void clear() = 0;
+  // After the chunk's last rows, on the worker that tessellated it.
+  virtual void end_chunk() {}
 };
 
 // The general form, for callers that turn samples into output on the worker threads too:
