@@ -13,6 +13,7 @@
 #include "out/glb_format.h"
 #include "out/lattice_numbering.h"
 #include "out/output_file.h"
+#include "out/position_bounds.h"
 #include "out/vertex_stream.h"
 #include "util/error.h"
 
@@ -131,9 +132,7 @@ std::string json_head(const std::vector<Part>& parts, const std::vector<Bounds>*
 
 Bounds bounds_pass(const Tessellator& tessellator, const LatticeNumbering& numbering,
                    const std::function<bool()>& cancelled) {
-  BinaryVertexWriter bounds_only(nullptr, false);
-  run_vertex_pass(tessellator, numbering, bounds_only, cancelled);
-  return bounds_only.bounds;
+  return position_bounds(tessellator, numbering, cancelled);
 }
 
 void write_part_data(const Tessellator& tessellator, const LatticeNumbering& numbering,

@@ -1,0 +1,144 @@
+#include "out/position_bounds.h"
+
+#include <CGAL/boost/graph/iterator.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "out/binary_stream.h"
+
+namespace fdtess {
+namespace {
+
+// An axis-aligned box in double.
+struct Box {
+  std::array<double, 3> lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  void add(const Point3& p) {
+    const double x[3] = {p.x(), p.y(), p.z()};
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], x[a]);
+      hi[a] = std::max(hi[a], x[a]);
+    }
+  }
+  void add(const Box& b) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], b.lo[a]);
+      hi[a] = std::max(hi[a], b.hi[a]);
+    }
+  }
+};
+
+// Per face, the box of the points its limit surface depends on: the corners of every face
+// around each of its corners (its one-ring), built from each vertex's box of its faces.
+std::vector<Box> control_boxes(const QuadMesh& quads, FaceRange range) {
+  const SurfaceMesh& m = quads.mesh;
+  std::vector<Box> star(m.num_vertices());
+  for (FaceIndex f : m.faces()) {
+    Box face;
+    for (VertexIndex v : CGAL::vertices_around_face(m.halfedge(f), m)) face.add(m.point(v));
+    for (VertexIndex v : CGAL::vertices_around_face(m.halfedge(f), m)) star[v.idx()].add(face);
+  }
+  std::vector<Box> boxes(range.size());
+  for (std::uint32_t f = range.first; f < range.last; ++f)
+    for (VertexIndex v : CGAL::vertices_around_face(m.halfedge(FaceIndex(f)), m))
+      boxes[f - range.first].add(star[v.idx()]);
+  return boxes;
+}
+
+// The floats of the samples each face gives the vertex pass (its owned ones; an imported
+// face's lent ones), added to one Bounds.
+class SampledBounds : public SampleSink {
+ public:
+  explicit SampledBounds(const LatticeNumbering& numbering)
+      : numbering_(numbering), row_(static_cast<std::size_t>(numbering.size()) + 1) {}
+  // The next faces lend `elements` (0: faces of the range, which give what they own).
+  void select(ElementBits elements) { import_ = elements; }
+  void samples(const SampleSpan& s) override {
+    const int n = numbering_.size();
+    const LatticeNumbering::RowShare share =
+        import_ ? LatticeNumbering::elements_in_row(import_, n, s.row) : numbering_.owned_in_row(s.face, s.row);
+    share.for_each_run(n, s.first, s.first + s.count, [&](int begin, int end) {
+      float_vertices(s, begin - s.first, end - s.first, UvOrigin::kTop, row_.data());
+      bounds.add(std::span<const FloatVertex>(row_.data(), static_cast<std::size_t>(end - begin)));
+    });
+  }
+  Bounds bounds;
+
+ private:
+  const LatticeNumbering& numbering_;
+  std::vector<FloatVertex> row_;
+  ElementBits import_ = 0;
+};
+
+bool has_zero(const Bounds& b) {
+  for (int a = 0; a < 3; ++a)
+    if (b.min[a] == 0 || b.max[a] == 0) return true;
+  return false;
+}
+
+}  // namespace
+
+Bounds position_bounds(const Tessellator& tessellator, const LatticeNumbering& numbering,
+                       const std::function<bool()>& cancelled, std::uint64_t* faces_tessellated) {
+  const FaceRange range = numbering.range();
+  const std::vector<Box> boxes = control_boxes(tessellator.quad_mesh(), range);
+  Box all;
+  for (const Box& b : boxes) all.add(b);
+  // Forward differencing in double strays from the hull by about 1e-12 of the model
+  // (docs/ALGORITHM.md, Accuracy); a face is left out only when its box falls short of an
+  // extreme by ten thousand times that.
+  double size = 0;
+  for (int a = 0; a < 3; ++a) size = std::max({size, std::abs(all.lo[a]), std::abs(all.hi[a]), all.hi[a] - all.lo[a]});
+  const double margin = 1e-8 * size;
+
+  TessellationWorker worker(tessellator);
+  SampledBounds sink(numbering);
+  const int rows = tessellator.lattice_size() + 1;
+  for (const LatticeNumbering::Import& imp : numbering.imports()) {
+    sink.select(imp.elements);
+    worker.run_rows(sink, imp.face, 0, rows);
+  }
+  sink.select(0);
+  std::vector<std::uint8_t> sampled(boxes.size(), 0);
+  std::uint64_t tessellated = numbering.imports().size();
+  auto sample = [&](std::size_t k) {
+    if (sampled[k]) return;
+    sampled[k] = 1;
+    ++tessellated;
+    worker.run_rows(sink, range.first + k, 0, rows);
+  };
+  // For each of the six extremes: the face whose box reaches furthest, then every face whose
+  // box comes within the margin of the extreme its samples and the others' give. A face left
+  // out has every sample short of a value that was written.
+  for (int a = 0; a < 3; ++a)
+    for (const double sign : {1.0, -1.0}) {
+      auto reach = [&](const Box& b) { return sign > 0 ? b.hi[a] : -b.lo[a]; };
+      std::size_t furthest = 0;
+      for (std::size_t k = 1; k < boxes.size(); ++k)
+        if (reach(boxes[k]) > reach(boxes[furthest])) furthest = k;
+      if (boxes.empty()) break;
+      sample(furthest);
+      auto extreme = [&] { return sign > 0 ? double(sink.bounds.max[a]) : -double(sink.bounds.min[a]); };
+      for (std::size_t k = 0; k < boxes.size(); ++k)
+        if (!sampled[k] && reach(boxes[k]) + margin >= extreme()) sample(k);
+    }
+  // Where an extreme is zero, which of -0 and +0 the pass keeps depends on the order of the
+  // samples (the first of equal values): only the whole pass gives it.
+  if (has_zero(sink.bounds) || boxes.empty()) {
+    BinaryVertexWriter bounds_only(nullptr, false);
+    run_vertex_pass(tessellator, numbering, bounds_only, cancelled);
+    if (faces_tessellated) *faces_tessellated = vertex_pass_faces(numbering);
+    return bounds_only.bounds;
+  }
+  if (faces_tessellated) *faces_tessellated = tessellated;
+  for (std::uint64_t f = 0; f < vertex_pass_faces(numbering); ++f) check_cancelled(cancelled);
+  Bounds positions;
+  positions.min = sink.bounds.min;
+  positions.max = sink.bounds.max;
+  return positions;
+}
+
+}  // namespace fdtess

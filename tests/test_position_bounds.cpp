@@ -1,0 +1,91 @@
+// position_bounds (src/out/position_bounds.h): the bounds of the vertex pass, found by
+// tessellating only the faces whose control points reach the extremes, must be exactly those of
+// the whole pass, to the bit, and must leave most faces of a large mesh out.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "out/binary_stream.h"
+#include "out/lattice_numbering.h"
+#include "out/position_bounds.h"
+#include "tess_test_support.h"
+
+namespace fdtess {
+namespace {
+
+using testing::load_mesh;
+
+Bounds whole_pass_bounds(const Tessellator& t, const LatticeNumbering& numbering) {
+  BinaryVertexWriter bounds_only(nullptr, false);
+  run_vertex_pass(t, numbering, bounds_only, nullptr);
+  return bounds_only.bounds;
+}
+
+bool same_bits(const std::array<float, 3>& a, const std::array<float, 3>& b) {
+  return std::memcmp(a.data(), b.data(), sizeof(float) * 3) == 0;
+}
+
+// A surface moved off the origin, so that no extreme is zero and the faces are left out.
+ControlMesh moved(const std::string& mesh, double dx) {
+  PolygonSoup soup = read_obj_file(testing::source_path(mesh));
+  for (Vec3d& p : soup.positions) p[0] += dx, p[1] += 0.5 * dx, p[2] -= 0.25 * dx;
+  return build_control_mesh(std::move(soup));
+}
+
+TEST(PositionBounds, AreTheWholePassBoundsToTheBitOnEveryBundledMesh) {
+  const char* meshes[] = {"data/cube.obj", "data/spot.obj", "data/torus_4x4.obj", "data/tri_ngon.obj",
+                          "data/open_grid.obj", "tests/data/mesh/catmark_car.obj",
+                          "tests/data/mesh/catmark_edgeonly.obj", "tests/data/mesh/catmark_xord_interior.obj",
+                          "tests/data/mesh/catmark_toroidal_tet.obj", "tests/data/mesh/catmark_quadstrips.obj"};
+  for (const char* mesh : meshes)
+    for (const double dx : {0.0, 3.25})
+      for (const int depth : {1, 3}) {
+        const ControlMesh control = moved(mesh, dx);
+        TessellationOptions options;
+        options.depth = depth;
+        const Tessellator t(control, options);
+        const LatticeNumbering numbering(t.welding_mesh(), t.lattice_size());
+        const Bounds whole = whole_pass_bounds(t, numbering);
+        int polls = 0;
+        const Bounds found = position_bounds(t, numbering, [&] { return ++polls, false; });
+        EXPECT_TRUE(same_bits(found.min, whole.min)) << mesh << " +" << dx << " depth " << depth;
+        EXPECT_TRUE(same_bits(found.max, whole.max)) << mesh << " +" << dx << " depth " << depth;
+        EXPECT_EQ(static_cast<std::uint64_t>(polls), vertex_pass_faces(numbering)) << mesh;
+      }
+}
+
+TEST(PositionBounds, TessellateAFewFacesOfAFineSmoothSurface) {
+  // A sphere of 2,400 quads, off the origin: the faces whose control points reach past the
+  // limit surface's extremes are those about the six poles.
+  const ControlMesh control = moved("tests/data/mesh/cube_sphere_20.obj", 5.0);
+  for (const int depth : {1, 3}) {
+    TessellationOptions options;
+    options.depth = depth;
+    const Tessellator t(control, options);
+    const LatticeNumbering numbering(t.welding_mesh(), t.lattice_size());
+    std::uint64_t tessellated = 0;
+    const Bounds found = position_bounds(t, numbering, nullptr, &tessellated);
+    const Bounds whole = whole_pass_bounds(t, numbering);
+    EXPECT_TRUE(same_bits(found.min, whole.min));
+    EXPECT_TRUE(same_bits(found.max, whole.max));
+    EXPECT_LT(tessellated * 10, t.faces()) << tessellated << " of " << t.faces() << " faces";
+  }
+}
+
+TEST(PositionBounds, AZeroExtremeTakesTheWholePassForItsSign) {
+  // open_grid lies in z = 0: which zero the pass keeps depends on the samples' order.
+  const ControlMesh control = load_mesh("data/open_grid.obj");
+  TessellationOptions options;
+  options.depth = 2;
+  const Tessellator t(control, options);
+  const LatticeNumbering numbering(t.welding_mesh(), t.lattice_size());
+  std::uint64_t tessellated = 0;
+  const Bounds found = position_bounds(t, numbering, nullptr, &tessellated);
+  EXPECT_EQ(tessellated, vertex_pass_faces(numbering));
+  EXPECT_TRUE(same_bits(found.min, whole_pass_bounds(t, numbering).min));
+}
+
+}  // namespace
+}  // namespace fdtess
