@@ -38,7 +38,9 @@ TEST(PositionBounds, AreTheWholePassBoundsToTheBitOnEveryBundledMesh) {
   const char* meshes[] = {"data/cube.obj", "data/spot.obj", "data/torus_4x4.obj", "data/tri_ngon.obj",
                           "data/open_grid.obj", "tests/data/mesh/catmark_car.obj",
                           "tests/data/mesh/catmark_edgeonly.obj", "tests/data/mesh/catmark_xord_interior.obj",
-                          "tests/data/mesh/catmark_toroidal_tet.obj", "tests/data/mesh/catmark_quadstrips.obj"};
+                          "tests/data/mesh/catmark_toroidal_tet.obj", "tests/data/mesh/catmark_quadstrips.obj",
+                          "tests/data/holes/catmark_hole_test1.obj"};
+  std::size_t imports = 0;
   for (const char* mesh : meshes)
     for (const double dx : {0.0, 3.25})
       for (const int depth : {1, 3}) {
@@ -46,14 +48,23 @@ TEST(PositionBounds, AreTheWholePassBoundsToTheBitOnEveryBundledMesh) {
         TessellationOptions options;
         options.depth = depth;
         const Tessellator t(control, options);
-        const LatticeNumbering numbering(t.welding_mesh(), t.lattice_size());
-        const Bounds whole = whole_pass_bounds(t, numbering);
-        int polls = 0;
-        const Bounds found = position_bounds(t, numbering, [&] { return ++polls, false; });
-        EXPECT_TRUE(same_bits(found.min, whole.min)) << mesh << " +" << dx << " depth " << depth;
-        EXPECT_TRUE(same_bits(found.max, whole.max)) << mesh << " +" << dx << " depth " << depth;
-        EXPECT_EQ(static_cast<std::uint64_t>(polls), vertex_pass_faces(numbering)) << mesh;
+        const auto faces = static_cast<std::uint32_t>(t.faces());
+        // The whole mesh, and a part of it, which imports the samples its first faces share
+        // with faces before it.
+        for (const FaceRange part : {FaceRange{0, faces}, FaceRange{faces / 3, faces}}) {
+          const LatticeNumbering numbering(t.welding_mesh(), t.lattice_size(), part);
+          imports += numbering.imports().size();
+          const Bounds whole = whole_pass_bounds(t, numbering);
+          int polls = 0;
+          const Bounds found = position_bounds(t, numbering, [&] { return ++polls, false; });
+          const std::string where = std::string(mesh) + " +" + std::to_string(dx) + " depth " +
+                                    std::to_string(depth) + " from face " + std::to_string(part.first);
+          EXPECT_TRUE(same_bits(found.min, whole.min)) << where;
+          EXPECT_TRUE(same_bits(found.max, whole.max)) << where;
+          EXPECT_EQ(static_cast<std::uint64_t>(polls), vertex_pass_faces(numbering)) << where;
+        }
       }
+  EXPECT_GT(imports, 0u);  // the parts' imported faces were among those checked
 }
 
 TEST(PositionBounds, TessellateAFewFacesOfAFineSmoothSurface) {
