@@ -16,6 +16,7 @@
 #include "out/float_text.h"
 #include "out/mesh_writer.h"
 #include "out/output_file.h"
+#include "out/position_bounds.h"
 #include "out/vertex_stream.h"
 #include "util/error.h"
 
@@ -131,9 +132,15 @@ class BoundsWriter : public VertexWriter {
 };
 
 // The whole surface's bounds (texture coordinates as glTF has them), by one evaluation pass
-// that stores nothing.
+// that stores nothing; without texture coordinates, from the faces that reach the extremes.
 Bounds surface_bounds(const Tessellator& tessellator, const std::function<bool()>& cancelled) {
   const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size());
+  if (!tessellator.has_uvs()) {
+    Bounds b = position_bounds(tessellator, numbering, cancelled);
+    // Every vertex of the pass has the texture coordinate (0, 0).
+    if (b.min[0] <= b.max[0]) b.uv_min = b.uv_max = {0, 0};
+    return b;
+  }
   BoundsWriter writer;
   run_vertex_pass(tessellator, numbering, writer, cancelled);
   return writer.bounds;
