@@ -13,14 +13,16 @@
 namespace fdtess {
 namespace {
 
-// An axis-aligned box in double.
+// An axis-aligned box in float, rounded outwards from the points' doubles, so that it holds
+// them: half the memory of doubles, for an array the size of the mesh.
 struct Box {
-  std::array<double, 3> lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  std::array<float, 3> lo{HUGE_VALF, HUGE_VALF, HUGE_VALF}, hi{-HUGE_VALF, -HUGE_VALF, -HUGE_VALF};
   void add(const Point3& p) {
     const double x[3] = {p.x(), p.y(), p.z()};
     for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], x[a]);
-      hi[a] = std::max(hi[a], x[a]);
+      float f = static_cast<float>(x[a]);
+      lo[a] = std::min(lo[a], f > x[a] ? std::nextafter(f, -HUGE_VALF) : f);
+      hi[a] = std::max(hi[a], f < x[a] ? std::nextafter(f, HUGE_VALF) : f);
     }
   }
   void add(const Box& b) {
@@ -32,21 +34,32 @@ struct Box {
 };
 
 // Per face, the box of the points its limit surface depends on: the corners of every face
-// around each of its corners (its one-ring), built from each vertex's box of its faces.
-std::vector<Box> control_boxes(const QuadMesh& quads, FaceRange range) {
-  const SurfaceMesh& m = quads.mesh;
-  std::vector<Box> star(m.num_vertices());
-  for (FaceIndex f : m.faces()) {
-    Box face;
-    for (VertexIndex v : CGAL::vertices_around_face(m.halfedge(f), m)) face.add(m.point(v));
-    for (VertexIndex v : CGAL::vertices_around_face(m.halfedge(f), m)) star[v.idx()].add(face);
+// around each of its corners (its one-ring), as the union of its corners' boxes of their faces.
+class ControlBoxes {
+ public:
+  explicit ControlBoxes(const SurfaceMesh& m) : m_(m), star_(m.num_vertices()) {
+    for (FaceIndex f : m.faces()) {
+      Box face;
+      for (VertexIndex v : CGAL::vertices_around_face(m.halfedge(f), m)) face.add(m.point(v));
+      for (VertexIndex v : CGAL::vertices_around_face(m.halfedge(f), m)) star_[v.idx()].add(face);
+    }
   }
-  std::vector<Box> boxes(range.size());
-  for (std::uint32_t f = range.first; f < range.last; ++f)
-    for (VertexIndex v : CGAL::vertices_around_face(m.halfedge(FaceIndex(f)), m))
-      boxes[f - range.first].add(star[v.idx()]);
-  return boxes;
-}
+  Box of(std::uint32_t f) const {
+    Box b;
+    for (VertexIndex v : CGAL::vertices_around_face(m_.halfedge(FaceIndex(f)), m_)) b.add(star_[v.idx()]);
+    return b;
+  }
+  // The box of every face's points.
+  Box all() const {
+    Box b;
+    for (const Box& s : star_) b.add(s);
+    return b;
+  }
+
+ private:
+  const SurfaceMesh& m_;
+  std::vector<Box> star_;
+};
 
 // The floats of the samples each face gives the vertex pass (its owned ones; an imported
 // face's lent ones), added to one Bounds.
@@ -84,14 +97,14 @@ bool has_zero(const Bounds& b) {
 Bounds position_bounds(const Tessellator& tessellator, const LatticeNumbering& numbering,
                        const std::function<bool()>& cancelled, std::uint64_t* faces_tessellated) {
   const FaceRange range = numbering.range();
-  const std::vector<Box> boxes = control_boxes(tessellator.quad_mesh(), range);
-  Box all;
-  for (const Box& b : boxes) all.add(b);
+  const ControlBoxes boxes(tessellator.quad_mesh().mesh);
   // Forward differencing in double strays from the hull by about 1e-12 of the model
   // (docs/ALGORITHM.md, Accuracy); a face is left out only when its box falls short of an
   // extreme by ten thousand times that.
+  const Box all = boxes.all();
   double size = 0;
-  for (int a = 0; a < 3; ++a) size = std::max({size, std::abs(all.lo[a]), std::abs(all.hi[a]), all.hi[a] - all.lo[a]});
+  for (int a = 0; a < 3; ++a)
+    size = std::max({size, std::abs(double(all.lo[a])), std::abs(double(all.hi[a])), double(all.hi[a]) - all.lo[a]});
   const double margin = 1e-8 * size;
 
   TessellationWorker worker(tessellator);
@@ -102,9 +115,9 @@ Bounds position_bounds(const Tessellator& tessellator, const LatticeNumbering& n
     worker.run_rows(sink, imp.face, 0, rows);
   }
   sink.select(0);
-  std::vector<std::uint8_t> sampled(boxes.size(), 0);
+  std::vector<std::uint8_t> sampled(range.size(), 0);
   std::uint64_t tessellated = numbering.imports().size();
-  auto sample = [&](std::size_t k) {
+  auto sample = [&](std::uint32_t k) {
     if (sampled[k]) return;
     sampled[k] = 1;
     ++tessellated;
@@ -115,19 +128,23 @@ Bounds position_bounds(const Tessellator& tessellator, const LatticeNumbering& n
   // out has every sample short of a value that was written.
   for (int a = 0; a < 3; ++a)
     for (const double sign : {1.0, -1.0}) {
-      auto reach = [&](const Box& b) { return sign > 0 ? b.hi[a] : -b.lo[a]; };
-      std::size_t furthest = 0;
-      for (std::size_t k = 1; k < boxes.size(); ++k)
-        if (reach(boxes[k]) > reach(boxes[furthest])) furthest = k;
-      if (boxes.empty()) break;
+      if (range.size() == 0) break;
+      auto reach = [&](std::uint32_t k) {
+        const Box b = boxes.of(range.first + k);
+        return sign > 0 ? double(b.hi[a]) : -double(b.lo[a]);
+      };
+      std::uint32_t furthest = 0;
+      double furthest_reach = reach(0);
+      for (std::uint32_t k = 1; k < range.size(); ++k)
+        if (const double r = reach(k); r > furthest_reach) furthest = k, furthest_reach = r;
       sample(furthest);
       auto extreme = [&] { return sign > 0 ? double(sink.bounds.max[a]) : -double(sink.bounds.min[a]); };
-      for (std::size_t k = 0; k < boxes.size(); ++k)
-        if (!sampled[k] && reach(boxes[k]) + margin >= extreme()) sample(k);
+      for (std::uint32_t k = 0; k < range.size(); ++k)
+        if (!sampled[k] && reach(k) + margin >= extreme()) sample(k);
     }
   // Where an extreme is zero, which of -0 and +0 the pass keeps depends on the order of the
   // samples (the first of equal values): only the whole pass gives it.
-  if (has_zero(sink.bounds) || boxes.empty()) {
+  if (has_zero(sink.bounds) || range.size() == 0) {
     BinaryVertexWriter bounds_only(nullptr, false);
     run_vertex_pass(tessellator, numbering, bounds_only, cancelled);
     if (faces_tessellated) *faces_tessellated = vertex_pass_faces(numbering);
