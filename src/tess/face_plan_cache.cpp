@@ -214,9 +214,8 @@ std::vector<double> LinearFacePlan::sample_small_patches(const std::vector<doubl
 }
 
 void LinearFacePlan::apply(const std::vector<Vec3r>& points, FacePlan& out) const {
-  // Per thread, reused: the points by coordinate, padded to whole blocks, and the row values.
+  // Per thread, reused: the points by coordinate, padded to whole blocks.
   thread_local std::vector<double> x, y, z;
-  thread_local std::vector<Vec3r> values;
   x.assign(stride_, 0.0);
   y.assign(stride_, 0.0);
   z.assign(stride_, 0.0);
@@ -225,10 +224,14 @@ void LinearFacePlan::apply(const std::vector<Vec3r>& points, FacePlan& out) cons
     y[p] = points[p].y;
     z[p] = points[p].z;
   }
+  apply(x.data(), y.data(), z.data(), out);
+}
+
+void LinearFacePlan::apply(const double* x, const double* y, const double* z, FacePlan& out) const {
+  thread_local std::vector<Vec3r> values;  // per thread, reused
   const int rows = static_cast<int>(first_block_.size());
   values.resize(rows);
-  weighted_sums(weights_.data(), first_block_.data(), last_block_.data(), rows, stride_, x.data(), y.data(),
-                z.data(), values.data());
+  weighted_sums(weights_.data(), first_block_.data(), last_block_.data(), rows, stride_, x, y, z, values.data());
 
   // As FacePlanner::plan does: room for the most a face can need, so the heap stays flat.
   out.patches.reserve(kMaxPlacedPatches);
@@ -295,8 +298,9 @@ void FacePlanCache::insert(const Key& key, const std::shared_ptr<const LinearFac
   bytes_ += bytes;
 }
 
-bool FacePlanCache::plan(const LocalMesh& neighbourhood, int quad, int depth, FacePlanner& planner, FacePlan& out) {
-  if (capacity_ == 0 || !tabulable(neighbourhood)) return false;  // capacity 0: tables off
+std::shared_ptr<const LinearFacePlan> FacePlanCache::table(const LocalMesh& neighbourhood, int quad, int depth,
+                                                           FacePlanner& planner) {
+  if (capacity_ == 0 || !tabulable(neighbourhood)) return nullptr;  // capacity 0: tables off
   thread_local Key key;
   make_key(neighbourhood, quad, depth, key);
   std::shared_ptr<const LinearFacePlan> table;
@@ -304,8 +308,13 @@ bool FacePlanCache::plan(const LocalMesh& neighbourhood, int quad, int depth, Fa
     table = LinearFacePlan::tabulate(neighbourhood, quad, depth, planner);
     insert(key, table);
   }
-  if (!table) return false;
-  table->apply(neighbourhood.points, out);
+  return table;
+}
+
+bool FacePlanCache::plan(const LocalMesh& neighbourhood, int quad, int depth, FacePlanner& planner, FacePlan& out) {
+  const std::shared_ptr<const LinearFacePlan> t = table(neighbourhood, quad, depth, planner);
+  if (!t) return false;
+  t->apply(neighbourhood.points, out);
   return true;
 }
 

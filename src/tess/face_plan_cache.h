@@ -38,6 +38,12 @@ class LinearFacePlan {
 
   // The plan of a neighbourhood with this one's topology and `points`.
   void apply(const std::vector<Vec3r>& points, FacePlan& out) const;
+  // The same from the points' coordinates, each array stride() long: point p's at [p], zeros
+  // from points() on.
+  void apply(const double* x, const double* y, const double* z, FacePlan& out) const;
+
+  int points() const { return points_; }
+  int stride() const { return stride_; }
 
   std::size_t bytes() const;
 
@@ -78,6 +84,9 @@ class FacePlanCache {
   // alone, when the neighbourhood is not one a table can serve or the capacity is 0 (tables
   // off): then plan with the planner.
   bool plan(const LocalMesh& neighbourhood, int quad, int depth, FacePlanner& planner, FacePlan& out);
+  // The table plan() applies, built when missing; null where plan() returns false.
+  std::shared_ptr<const LinearFacePlan> table(const LocalMesh& neighbourhood, int quad, int depth,
+                                              FacePlanner& planner);
 
   // Tables held, the bytes they take, and the most they may take (for tests and benchmarks).
   std::size_t tables() const;

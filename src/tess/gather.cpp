@@ -67,6 +67,41 @@ bool NeighbourhoodGatherer::gather_interior_regular(FaceIndex face, ControlGrid&
   return true;
 }
 
+bool NeighbourhoodGatherer::walk_corner_rings(FaceIndex face, int max_valence, CornerRings& rings) const {
+  const SurfaceMesh& m = quads_.mesh;
+  rings.vertices.clear();
+  const HalfedgeIndex first = quads_.first_halfedge[face];
+  HalfedgeIndex leaving = first;
+  for (int k = 0; k < 4; ++k, leaving = m.next(leaving)) rings.vertices.push_back(m.source(leaving).idx());
+  for (int k = 0; k < 4; ++k, leaving = m.next(leaving)) {
+    HalfedgeIndex o = leaving;
+    int faces = 0;
+    do {
+      if (++faces > max_valence || m.is_border(o)) return false;
+      const HalfedgeIndex nx = m.next(o), across = m.next(nx), back = m.prev(o);
+      if (m.next(across) != back) return false;  // not a quad
+      // Infinite on the boundary, so this also keeps out faces with a boundary edge.
+      for (const HalfedgeIndex e : {o, nx, across, back})
+        if (quads_.edge_sharpness[m.edge(e).idx()] != 0.0f) return false;
+      rings.vertices.push_back(m.target(o).idx());
+      rings.vertices.push_back(m.target(nx).idx());
+      o = m.opposite(back);
+    } while (o != leaving);
+    rings.valence[k] = faces;
+  }
+  for (const std::uint32_t v : rings.vertices) {
+    const PointCrease& c = quads_.point_crease[v];
+    if (c.vertex != 0.0f || c.semi_count != 0) return false;
+  }
+  return true;
+}
+
+int NeighbourhoodGatherer::gathered_index(VertexIndex v) const {
+  for (const auto& [mv, li] : local_)
+    if (mv == v.idx()) return li;
+  return -1;
+}
+
 int NeighbourhoodGatherer::gather(FaceIndex face, LocalMesh& out, bool link) {
   const SurfaceMesh& m = quads_.mesh;
   out.clear();

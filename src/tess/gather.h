@@ -1,6 +1,7 @@
 #pragma once
 // Gathers the neighbourhood of one quad-mesh face from the CGAL halfedges into a LocalMesh:
 // every face incident to one of its four corners, with the surface boundary marked.
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -10,9 +11,18 @@
 
 namespace fdtess {
 
+// The vertices met walking the rings of a face's four corners (walk_corner_rings): the corners
+// 0..3, then for each corner k in turn, starting at the face's edge leaving it, each incident
+// face's edge neighbour and diagonal. A vertex that several rings share is met once per ring.
+struct CornerRings {
+  int valence[4] = {};
+  std::vector<std::uint32_t> vertices;  // 4 + 2 * (valence[0] + ... + valence[3])
+};
+
 class NeighbourhoodGatherer {
  public:
   explicit NeighbourhoodGatherer(const QuadMesh& quads) : quads_(quads) {}
+  const SurfaceMesh& mesh() const { return quads_.mesh; }
   // Fills `out` and returns the index of `face` in it (its corner 0 is the face's corner 0).
   // With `link` false, `out.across` is left for the caller's out.link(), which only the
   // planner needs: a tabulated plan (face_plan_cache.h) reads the quads and points alone.
@@ -22,6 +32,15 @@ class NeighbourhoodGatherer {
   // grid of interior valence-4 vertices, reads the 16 control points straight off the
   // halfedges and returns true. Otherwise returns false; gather() handles every case.
   bool gather_interior_regular(FaceIndex face, ControlGrid& grid) const;
+
+  // Walks the rings of the face's corners into `rings` when every face of them is an interior
+  // quad and no edge or point of them is creased, which is what a tabulated plan needs
+  // (face_plan_cache.h). Returns false otherwise, or when a corner has more than `max_valence`
+  // faces. Reads the halfedges alone: no LocalMesh, no search.
+  bool walk_corner_rings(FaceIndex face, int max_valence, CornerRings& rings) const;
+
+  // After gather(): the index gather() gave mesh vertex v in its LocalMesh, or -1.
+  int gathered_index(VertexIndex v) const;
 
  private:
   int local_index(VertexIndex v, LocalMesh& out);

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 
+#include "tess/extraordinary_plans.h"
 #include "tess/face_emitter.h"
 #include "tess/face_plan_cache.h"
 #include "tess/row_kernel.h"
@@ -205,7 +206,8 @@ const QuadMesh& Tessellator::welding_mesh() const {
 
 struct TessellationWorker::State {
   State(const Tessellator& t, const TessellationOptions& o, int max_valence, const QuadMesh& quads)
-      : gatherer(quads), planner(o.boundary, t.crease_method_, max_valence), emitter(o.normals), whole_patch(o.normals), normals(o.normals) {
+      : gatherer(quads), planner(o.boundary, t.crease_method_, max_valence), extraordinary(*t.plan_cache_, t.face_depth_),
+        emitter(o.normals), whole_patch(o.normals), normals(o.normals) {
     neighbourhood.reserve(neighbourhood_quads(max_valence), neighbourhood_points(max_valence));
   }
   // Texture coordinates and seam values, for a tessellator that has UVs.
@@ -215,6 +217,7 @@ struct TessellationWorker::State {
   LocalMesh neighbourhood;
   NeighbourhoodGatherer gatherer;
   FacePlanner planner;
+  ExtraordinaryPlans extraordinary;
   FacePlan plan;
   ControlGrid fast_grid;
   FaceEmitter<double> emitter;
@@ -250,7 +253,7 @@ void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin
       st.plan.size = tess_.lattice_size();
       st.plan.points.clear();
       st.plan.patches.assign(1, PlacedPatch{0, 0, st.plan.size, st.fast_grid});
-    } else {
+    } else if (!st.extraordinary.plan(face, st.gatherer, st.neighbourhood, st.planner, st.plan)) {
       const int quad = st.gatherer.gather(face, st.neighbourhood, false);
       const bool tabulated = tess_.plan_cache_->plan(st.neighbourhood, quad, tess_.face_depth_, st.planner, st.plan);
       if (!tabulated) {

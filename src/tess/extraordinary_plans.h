@@ -1,0 +1,65 @@
+#pragma once
+// Plans of irregular faces found from a walk of the halfedges.
+//
+// Away from creases and boundaries, irregular faces are alike: their corners' valences (after
+// a global Catmull-Clark step, one or two of them other than 4) fix their neighbourhood.
+// FacePlanCache serves each a tabulated plan, but reaches it through a gathered LocalMesh (a
+// search per point) and a key of the whole topology (a hash and a lock per face), which at low
+// depths cost more than the table's product itself. Here a walk of the face's corner rings
+// (NeighbourhoodGatherer::walk_corner_rings) and the four valences find the table instead.
+// Where each walked vertex goes in the table's point order is learnt once per four valences,
+// from the first such face's gathered LocalMesh, and a face is served only when its walk meets
+// its vertices in the same pattern (the same steps meeting the same vertex, all others
+// distinct): then its gathered LocalMesh would have the same topology and numbering, so the
+// table sees the same points in the same order and the plan is the gathered path's to the
+// bit. Any other face is left to that path.
+#include <cstdint>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "tess/face_plan.h"
+#include "tess/face_plan_cache.h"
+#include "tess/gather.h"
+
+namespace fdtess {
+
+class ExtraordinaryPlans {
+ public:
+  // Plans at face depth `depth`, through `cache`'s tables (shared by the workers).
+  ExtraordinaryPlans(FacePlanCache& cache, int depth) : cache_(cache), depth_(depth) {}
+
+  // Plans `face` into `out` when it is such a face and its table exists, learning the table
+  // and its point order with `gatherer`, `scratch` and `planner` the first time. Returns false,
+  // leaving `out` alone, for every other face.
+  bool plan(FaceIndex face, NeighbourhoodGatherer& gatherer, LocalMesh& scratch, FacePlanner& planner,
+            FacePlan& out);
+
+ private:
+  // The most faces at a corner: a table has at most 64 points (face_plan_cache.cpp), and a
+  // neighbourhood 2 (N0 + N1 + N2 + N3) - 16.
+  static constexpr int kMaxValence = 28;
+
+  struct Layout {
+    bool learnt = false;
+    std::shared_ptr<const LinearFacePlan> table;  // null: such faces take the gathered path
+    std::vector<std::uint16_t> first_step;         // per table point, the walk step meeting it first
+    std::vector<std::pair<std::uint16_t, std::uint16_t>> repeats;  // (step, point) met again
+  };
+
+  void learn(FaceIndex face, NeighbourhoodGatherer& gatherer, LocalMesh& scratch, FacePlanner& planner,
+             Layout& layout);
+  bool matches(const Layout& layout) const;
+  Layout& layout_for(const int (&valence)[4]);
+
+  FacePlanCache& cache_;
+  int depth_;
+  CornerRings rings_;
+  // By the four valences, packed; a mesh has few distinct ones, so a short list searched in
+  // order, the last one found first.
+  std::vector<std::pair<std::uint32_t, Layout>> layouts_;
+  std::size_t last_ = 0;
+  std::vector<double> x_, y_, z_;
+};
+
+}  // namespace fdtess
