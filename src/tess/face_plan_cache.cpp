@@ -52,27 +52,35 @@ void make_key(const LocalMesh& m, int quad, int depth, std::vector<int>& key) {
 typedef double V4d __attribute__((vector_size(32)));
 
 inline __attribute__((always_inline)) void load4(V4d& v, const double* p) { std::memcpy(&v, p, sizeof v); }
-inline __attribute__((always_inline)) double lane_sum(const V4d& v) { return (v[0] + v[1]) + (v[2] + v[3]); }
 
-// out[r] = sum over points p of weights[r][p] * (x, y, z)[p], over each row's nonzero blocks.
-// A fixed order of additions in both clones (no fused multiply-add in either), so the machine's
-// instruction set does not change the bits.
+// out[r] = sum over points p of weights[r][p] * (x, y, z)[p], 8 rows per block, in the layout
+// of LinearFacePlan::weights_. In each lane the terms are added in the order of the points, and
+// no multiply-add is fused in either clone, so the machine's instruction set does not change
+// the bits.
 __attribute__((target_clones("avx2", "default")))
-void weighted_sums(const double* weights, const std::uint16_t* first_block, const std::uint16_t* last_block,
-                   int rows, int stride, const double* x, const double* y, const double* z, Vec3r* out) {
-  for (int r = 0; r < rows; ++r, weights += stride) {
-    V4d ax{}, ay{}, az{};
-    for (int b = first_block[r]; b < last_block[r]; ++b) {
-      V4d w, px, py, pz;
-      load4(w, weights + 4 * b);
-      load4(px, x + 4 * b);
-      load4(py, y + 4 * b);
-      load4(pz, z + 4 * b);
-      ax += w * px;
-      ay += w * py;
-      az += w * pz;
+void weighted_sums(const double* weights, const std::uint16_t* first_point, const std::uint16_t* last_point,
+                   int blocks, int points, const double* x, const double* y, const double* z, Vec3r* out) {
+  const std::size_t half = static_cast<std::size_t>(points) * 4;
+  for (int b = 0; b < blocks; ++b, weights += 2 * half, out += 8) {
+    V4d ax0{}, ay0{}, az0{}, ax1{}, ay1{}, az1{};
+    for (int p = first_point[b]; p < last_point[b]; ++p) {
+      const V4d px = {x[p], x[p], x[p], x[p]};
+      const V4d py = {y[p], y[p], y[p], y[p]};
+      const V4d pz = {z[p], z[p], z[p], z[p]};
+      V4d w0, w1;
+      load4(w0, weights + 4 * p);
+      load4(w1, weights + half + 4 * p);
+      ax0 += w0 * px;
+      ay0 += w0 * py;
+      az0 += w0 * pz;
+      ax1 += w1 * px;
+      ay1 += w1 * py;
+      az1 += w1 * pz;
     }
-    out[r] = {lane_sum(ax), lane_sum(ay), lane_sum(az)};
+    for (int l = 0; l < 4; ++l) {
+      out[l] = {ax0[l], ay0[l], az0[l]};
+      out[4 + l] = {ax1[l], ay1[l], az1[l]};
+    }
   }
 }
 
@@ -125,29 +133,28 @@ std::unique_ptr<LinearFacePlan> LinearFacePlan::tabulate(const LocalMesh& neighb
   // One row per distinct value: a control point that several sub-patches share was computed
   // once by the planner and copied, so its weights are equal to the bit.
   std::map<std::vector<double>, int> row_of;
+  std::vector<const std::vector<double>*> rows;
   for (int v = 0; v < values; ++v) {
     const auto begin = planned.begin() + static_cast<std::ptrdiff_t>(v) * t.stride_;
     std::vector<double> w(begin, begin + t.stride_);
     const auto [it, added] = row_of.emplace(std::move(w), static_cast<int>(row_of.size()));
-    if (added) t.weights_.insert(t.weights_.end(), it->first.begin(), it->first.end());
+    if (added) rows.push_back(&it->first);
     t.value_of_.push_back(static_cast<std::uint16_t>(it->second));
   }
-  // Each row's span of nonzero blocks: a sub-patch near the extraordinary corner depends only
-  // on the points around it.
-  const int rows = static_cast<int>(row_of.size());
-  t.first_block_.assign(rows, 0);
-  t.last_block_.assign(rows, 0);
-  for (int r = 0; r < rows; ++r) {
-    const double* w = &t.weights_[static_cast<std::size_t>(r) * t.stride_];
-    int first = t.stride_, last = -1;
-    for (int p = 0; p < t.stride_; ++p)
-      if (w[p] != 0.0) {
-        first = std::min(first, p);
-        last = p;
-      }
-    if (last >= 0) {
-      t.first_block_[r] = static_cast<std::uint16_t>(first / 4);
-      t.last_block_[r] = static_cast<std::uint16_t>(last / 4 + 1);
+  // The rows in blocks of 8 (weights_), and each block's span of nonzero points: a sub-patch
+  // near the extraordinary corner depends only on the points around it.
+  const int blocks = (static_cast<int>(rows.size()) + 7) / 8;
+  t.weights_.assign(static_cast<std::size_t>(blocks) * 8 * n, 0.0);
+  t.first_point_.assign(blocks, static_cast<std::uint16_t>(n));
+  t.last_point_.assign(blocks, 0);
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const std::size_t block = r / 8, half = r % 8 / 4, lane = r % 4;
+    for (int p = 0; p < n; ++p) {
+      const double w = (*rows[r])[p];
+      if (w == 0.0) continue;
+      t.weights_[((2 * block + half) * n + p) * 4 + lane] = w;
+      t.first_point_[block] = std::min<std::uint16_t>(t.first_point_[block], static_cast<std::uint16_t>(p));
+      t.last_point_[block] = std::max<std::uint16_t>(t.last_point_[block], static_cast<std::uint16_t>(p + 1));
     }
   }
   return table;
@@ -229,9 +236,9 @@ void LinearFacePlan::apply(const std::vector<Vec3r>& points, FacePlan& out) cons
 
 void LinearFacePlan::apply(const double* x, const double* y, const double* z, FacePlan& out) const {
   thread_local std::vector<Vec3r> values;  // per thread, reused
-  const int rows = static_cast<int>(first_block_.size());
-  values.resize(rows);
-  weighted_sums(weights_.data(), first_block_.data(), last_block_.data(), rows, stride_, x, y, z, values.data());
+  const int blocks = static_cast<int>(first_point_.size());
+  values.resize(8 * static_cast<std::size_t>(blocks));
+  weighted_sums(weights_.data(), first_point_.data(), last_point_.data(), blocks, points_, x, y, z, values.data());
 
   // As FacePlanner::plan does: room for the most a face can need, so the heap stays flat.
   out.patches.reserve(kMaxPlacedPatches);
@@ -255,7 +262,7 @@ void LinearFacePlan::apply(const double* x, const double* y, const double* z, Fa
 
 std::size_t LinearFacePlan::bytes() const {
   return sizeof(*this) + weights_.capacity() * sizeof(double) +
-         (value_of_.capacity() + first_block_.capacity() + last_block_.capacity()) * sizeof(std::uint16_t) +
+         (value_of_.capacity() + first_point_.capacity() + last_point_.capacity()) * sizeof(std::uint16_t) +
          patches_.capacity() * sizeof(Placement) + mask_points_.capacity() * sizeof(Point);
 }
 

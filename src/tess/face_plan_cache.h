@@ -61,16 +61,19 @@ class LinearFacePlan {
 
   int size_ = 1;
   int points_ = 0;  // neighbourhood points
-  int stride_ = 0;  // row length: points_ rounded up to whole blocks of 4
+  int stride_ = 0;  // length of apply()'s coordinate arrays: points_ rounded up to a multiple of 4
   std::vector<Placement> patches_;
   std::vector<Point> mask_points_;
   // The values the plan needs, once each: sibling sub-patches share most of their control
   // points. value_of_[16 p + m] is grid slot m of patch p; the mask points follow, 3 each
-  // (position, along, across). Row r's weights are zero outside its blocks of 4 points
-  // [first_block_[r], last_block_[r]).
+  // (position, along, across). Each value is a row of weights, one per point; the rows go in
+  // blocks of 8, one row per lane of two 4-lane vectors, so that each point's coordinates are
+  // loaded once per 8 rows: block b's weight of point p for row 8 b + 4 h + l is at
+  // weights_[((2 b + h) points_ + p) 4 + l]. Block b's weights are zero outside points
+  // [first_point_[b], last_point_[b]). Rows past the last value are zero.
   std::vector<std::uint16_t> value_of_;
   std::vector<double> weights_;
-  std::vector<std::uint16_t> first_block_, last_block_;
+  std::vector<std::uint16_t> first_point_, last_point_;
 };
 
 class FacePlanCache {
