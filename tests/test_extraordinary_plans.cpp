@@ -64,8 +64,8 @@ Served compare_paths(const QuadMesh& quads, int depth) {
     const bool by_walk = plans.plan(face, walker, scratch, planner, walked);
     served.gathered += by_table;
     served.walked += by_walk;
-    if (walker.walk_corner_rings(face, 28, rings)) {
-      const int faces = static_cast<int>(rings.vertices.size() - 4) / 2;
+    if (walker.walk_corner_rings(face, rings)) {
+      const int faces = (rings.count - 4) / 2;
       if (static_cast<int>(neighbourhood.points.size()) != 2 * faces - 16) {
         ++served.wrapped;
         EXPECT_FALSE(by_walk) << "a neighbourhood that wraps onto itself";

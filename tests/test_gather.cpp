@@ -41,5 +41,51 @@ TEST(Gather, FastRegularPathAgreesWithTheGeneralPath) {
   }
 }
 
+
+TEST(Gather, SmoothInteriorVerticesAreTheInteriorOnesWithNoSharpnessAtThemOrTheirEdges) {
+  for (const char* mesh : {"data/open_grid.obj", "tests/data/osd/catmark_single_crease.obj",
+                           "tests/data/osd/catmark_cube_corner4.obj", "data/spot.obj"}) {
+    SCOPED_TRACE(mesh);
+    const QuadMesh quads = make_quad_mesh(load_mesh(mesh), BoundaryMode::kEdgeAndCorner, {true, CreaseMethod::kUniform});
+    const SurfaceMesh& m = quads.mesh;
+    std::size_t smooth = 0, other = 0;
+    for (VertexIndex v : m.vertices()) {
+      bool expected = !m.is_isolated(v) && quads.point_crease[v.idx()].vertex == 0.0f;
+      if (!m.is_isolated(v))
+        for (HalfedgeIndex h : CGAL::halfedges_around_target(m.halfedge(v), m))
+          expected = expected && !m.is_border(m.edge(h)) && quads.edge_sharpness[m.edge(h).idx()] == 0.0f;
+      EXPECT_EQ(quads.smooth_interior_vertex[v.idx()] != 0, expected) << "vertex " << v.idx();
+      ++(expected ? smooth : other);
+    }
+    EXPECT_GT(smooth, 0u);
+    if (std::string(mesh) != "data/spot.obj") {
+      EXPECT_GT(other, 0u) << "the mesh has a boundary or creases";
+    }
+  }
+}
+
+TEST(Gather, TheCornerRingWalkRefusesAFaceIfAnyVertexItMeetsIsNotSmoothInterior) {
+  QuadMesh quads = make_quad_mesh(load_mesh("tests/data/mesh/cube_sphere_20.obj"), BoundaryMode::kEdgeAndCorner);
+  NeighbourhoodGatherer gatherer(quads);
+  CornerRings rings;
+  ControlGrid grid;
+  std::size_t walked = 0;
+  for (std::uint32_t f = 0; f < quads.mesh.num_faces(); ++f) {
+    if (gatherer.gather_interior_regular(FaceIndex(f), grid)) continue;
+    ASSERT_TRUE(gatherer.walk_corner_rings(FaceIndex(f), rings)) << "a smooth closed mesh, face " << f;
+    ++walked;
+    EXPECT_EQ(rings.count, 4 + 2 * (rings.valence[0] + rings.valence[1] + rings.valence[2] + rings.valence[3]));
+    // Corners, edge neighbours and diagonals alike: each one that is not smooth refuses the face.
+    const CornerRings met = rings;
+    for (int step = 0; step < met.count; ++step) {
+      std::uint8_t& flag = quads.smooth_interior_vertex[met.vertices[step]];
+      flag = 0;
+      EXPECT_FALSE(gatherer.walk_corner_rings(FaceIndex(f), rings)) << "face " << f << " step " << step;
+      flag = 1;
+    }
+  }
+  EXPECT_GT(walked, 0u);
+}
+
 }  // namespace
 }  // namespace fdtess::testing

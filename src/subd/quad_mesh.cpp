@@ -51,15 +51,18 @@ struct CreaseTables {
   std::vector<float> edge;          // per edge
   std::vector<PointCrease> point;   // per vertex
   std::vector<std::uint8_t> sharp;  // per vertex, QuadMesh::sharp_vertex
+  std::vector<std::uint8_t> smooth_interior;  // per vertex, QuadMesh::smooth_interior_vertex
 };
 
 // Sdc's sharpness values are non-negative and saturate at the infinite value.
 float clamp_sharpness(float s) { return s > 0.0f ? std::min(s, kInfiniteSharpness) : 0.0f; }
 
 // Completes tables whose edge and point.vertex values are set: boundary edges infinite,
-// boundary corners sharpened under edge-and-corner, Chaikin's sums, the sharp_vertex flags.
+// boundary corners sharpened under edge-and-corner, Chaikin's sums, the sharp_vertex and
+// smooth_interior_vertex flags.
 void finish_tables(const SurfaceMesh& m, BoundaryMode mode, CreaseTables& t) {
   t.sharp.assign(m.num_vertices(), 0);
+  t.smooth_interior.assign(m.num_vertices(), 0);
   for (auto e : m.edges())
     if (m.is_border(e)) t.edge[e.idx()] = kInfiniteSharpness;
   for (VertexIndex v : m.vertices()) {
@@ -68,10 +71,11 @@ void finish_tables(const SurfaceMesh& m, BoundaryMode mode, CreaseTables& t) {
     c.semi_count = 0;
     if (m.is_isolated(v)) continue;
     int faces = 0;
-    bool border = false, sharp_edge = false;
+    bool border = false, sharp_edge = false, any_sharpness = false;
     for (HalfedgeIndex h : CGAL::halfedges_around_target(m.halfedge(v), m)) {
       const float s = t.edge[m.edge(h).idx()];
       add_edge(c, s);
+      any_sharpness = any_sharpness || s != 0.0f;
       if (m.is_border(m.edge(h))) border = true;
       else sharp_edge = sharp_edge || is_sharp(s);
       if (!m.is_border(h)) ++faces;
@@ -81,6 +85,7 @@ void finish_tables(const SurfaceMesh& m, BoundaryMode mode, CreaseTables& t) {
     const bool corner = border && faces == 1 && mode == BoundaryMode::kEdgeAndCorner;
     if (corner) c.vertex = kInfiniteSharpness;
     t.sharp[v.idx()] = sharp_edge || (is_sharp(c.vertex) && !corner) ? 1 : 0;
+    t.smooth_interior[v.idx()] = !border && !any_sharpness && c.vertex == 0.0f ? 1 : 0;
   }
 }
 
@@ -108,6 +113,7 @@ void take_tables(QuadMesh& q, CreaseTables&& t) {
   q.edge_sharpness = std::move(t.edge);
   q.point_crease = std::move(t.point);
   q.sharp_vertex = std::move(t.sharp);
+  q.smooth_interior_vertex = std::move(t.smooth_interior);
 }
 
 // The incident edges' far ends and sharpness and the incident faces' centres of v.

@@ -52,6 +52,10 @@ struct QuadMesh {
   std::vector<float> edge_sharpness;
   std::vector<PointCrease> point_crease;
   std::vector<std::uint8_t> sharp_vertex;
+  // Per vertex: 1 where it is interior and neither it nor any edge at it is sharp. A set of
+  // faces whose corners all have it is closed and smooth, edges included (each edge's ends
+  // are among the corners), so its subdivision is linear in its points.
+  std::vector<std::uint8_t> smooth_interior_vertex;
 };
 
 struct CreaseSettings {

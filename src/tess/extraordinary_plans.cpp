@@ -1,13 +1,13 @@
 #include "tess/extraordinary_plans.h"
 
 #include <algorithm>
-#include <iterator>
 
 namespace fdtess {
 
 bool ExtraordinaryPlans::plan(FaceIndex face, NeighbourhoodGatherer& gatherer, LocalMesh& scratch,
                               FacePlanner& planner, FacePlan& out) {
-  if (!gatherer.walk_corner_rings(face, kMaxValence, rings_)) return false;
+  if (!gatherer.walk_corner_rings(face, rings_)) return false;
+  if (seen_.empty()) seen_.assign(gatherer.mesh().num_vertices(), 0);
   Layout& layout = layout_for(rings_.valence);
   if (!layout.learnt) learn(face, gatherer, scratch, planner, layout);
   if (!layout.table || !matches(layout)) return false;
@@ -30,7 +30,7 @@ void ExtraordinaryPlans::learn(FaceIndex face, NeighbourhoodGatherer& gatherer, 
                                FacePlanner& planner, Layout& layout) {
   gatherer.gather(face, scratch, false);
   const int points = static_cast<int>(scratch.points.size());
-  const int faces = static_cast<int>(rings_.vertices.size() - 4) / 2;
+  const int faces = (rings_.count - 4) / 2;
   // A neighbourhood that wraps onto itself (a vertex met by two steps that are distinct in the
   // generic pattern) would teach a pattern no ordinary face has: wait for an ordinary one.
   if (points != 2 * faces - 16) return;
@@ -38,7 +38,7 @@ void ExtraordinaryPlans::learn(FaceIndex face, NeighbourhoodGatherer& gatherer, 
   layout.table = cache_.table(scratch, 0, depth_, planner);
   if (!layout.table) return;
   layout.first_step.assign(points, UINT16_MAX);
-  for (std::size_t step = 0; step < rings_.vertices.size(); ++step) {
+  for (int step = 0; step < rings_.count; ++step) {
     const int p = gatherer.gathered_index(VertexIndex(rings_.vertices[step]));
     if (p < 0) {
       layout.table = nullptr;
@@ -61,22 +61,19 @@ ExtraordinaryPlans::Layout& ExtraordinaryPlans::layout_for(const int (&valence)[
   return layouts_.back().second;
 }
 
-bool ExtraordinaryPlans::matches(const Layout& layout) const {
-  const std::vector<std::uint32_t>& v = rings_.vertices;
+bool ExtraordinaryPlans::matches(const Layout& layout) {
+  const std::uint32_t* v = rings_.vertices.data();
   for (const auto& [step, point] : layout.repeats)
     if (v[step] != v[layout.first_step[point]]) return false;
-  // The other steps' vertices must all differ: an open-addressing set of at most 64 of them.
-  constexpr std::uint32_t kEmpty = UINT32_MAX;
-  std::uint32_t set[128];
-  std::fill(std::begin(set), std::end(set), kEmpty);
+  // The other steps' vertices must all differ.
+  if (++check_ == 0) {  // the numbers wrapped around: forget them all
+    std::fill(seen_.begin(), seen_.end(), 0);
+    check_ = 1;
+  }
   for (const std::uint16_t step : layout.first_step) {
-    const std::uint32_t id = v[step];
-    std::uint32_t slot = (id * 2654435761u) >> 25;
-    while (set[slot] != kEmpty) {
-      if (set[slot] == id) return false;
-      slot = (slot + 1) & 127;
-    }
-    set[slot] = id;
+    std::uint32_t& seen = seen_[v[step]];
+    if (seen == check_) return false;
+    seen = check_;
   }
   return true;
 }

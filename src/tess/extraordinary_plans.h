@@ -36,10 +36,6 @@ class ExtraordinaryPlans {
             FacePlan& out);
 
  private:
-  // The most faces at a corner: a table has at most 64 points (face_plan_cache.cpp), and a
-  // neighbourhood 2 (N0 + N1 + N2 + N3) - 16.
-  static constexpr int kMaxValence = 28;
-
   struct Layout {
     bool learnt = false;
     std::shared_ptr<const LinearFacePlan> table;  // null: such faces take the gathered path
@@ -49,7 +45,7 @@ class ExtraordinaryPlans {
 
   void learn(FaceIndex face, NeighbourhoodGatherer& gatherer, LocalMesh& scratch, FacePlanner& planner,
              Layout& layout);
-  bool matches(const Layout& layout) const;
+  bool matches(const Layout& layout);
   Layout& layout_for(const int (&valence)[4]);
 
   FacePlanCache& cache_;
@@ -60,6 +56,10 @@ class ExtraordinaryPlans {
   std::vector<std::pair<std::uint32_t, Layout>> layouts_;
   std::size_t last_ = 0;
   std::vector<double> x_, y_, z_;
+  // Per mesh vertex, the number of the last check that met it (matches): a vertex met twice
+  // in one check has its number already. Made on first use.
+  std::vector<std::uint32_t> seen_;
+  std::uint32_t check_ = 0;
 };
 
 }  // namespace fdtess

@@ -67,32 +67,34 @@ bool NeighbourhoodGatherer::gather_interior_regular(FaceIndex face, ControlGrid&
   return true;
 }
 
-bool NeighbourhoodGatherer::walk_corner_rings(FaceIndex face, int max_valence, CornerRings& rings) const {
+bool NeighbourhoodGatherer::walk_corner_rings(FaceIndex face, CornerRings& rings) const {
   const SurfaceMesh& m = quads_.mesh;
-  rings.vertices.clear();
+  const std::vector<std::uint8_t>& smooth = quads_.smooth_interior_vertex;
+  std::uint32_t* out = rings.vertices.data();
   const HalfedgeIndex first = quads_.first_halfedge[face];
   HalfedgeIndex leaving = first;
-  for (int k = 0; k < 4; ++k, leaving = m.next(leaving)) rings.vertices.push_back(m.source(leaving).idx());
+  // The corners first: around an interior one every halfedge has a face, which the walk needs.
+  for (int k = 0; k < 4; ++k, leaving = m.next(leaving)) {
+    const std::uint32_t v = m.source(leaving).idx();
+    if (!smooth[v]) return false;
+    *out++ = v;
+  }
   for (int k = 0; k < 4; ++k, leaving = m.next(leaving)) {
     HalfedgeIndex o = leaving;
     int faces = 0;
     do {
-      if (++faces > max_valence || m.is_border(o)) return false;
-      const HalfedgeIndex nx = m.next(o), across = m.next(nx), back = m.prev(o);
-      if (m.next(across) != back) return false;  // not a quad
-      // Infinite on the boundary, so this also keeps out faces with a boundary edge.
-      for (const HalfedgeIndex e : {o, nx, across, back})
-        if (quads_.edge_sharpness[m.edge(e).idx()] != 0.0f) return false;
-      rings.vertices.push_back(m.target(o).idx());
-      rings.vertices.push_back(m.target(nx).idx());
-      o = m.opposite(back);
+      if (++faces > CornerRings::kMaxValence) return false;
+      // Every face of the quad mesh is a quad: o, its next, and the one before o.
+      const HalfedgeIndex nx = m.next(o);
+      const std::uint32_t edge = m.target(o).idx(), diagonal = m.target(nx).idx();
+      if (!smooth[edge] || !smooth[diagonal]) return false;
+      *out++ = edge;
+      *out++ = diagonal;
+      o = m.opposite(m.prev(o));
     } while (o != leaving);
     rings.valence[k] = faces;
   }
-  for (const std::uint32_t v : rings.vertices) {
-    const PointCrease& c = quads_.point_crease[v];
-    if (c.vertex != 0.0f || c.semi_count != 0) return false;
-  }
+  rings.count = static_cast<int>(out - rings.vertices.data());
   return true;
 }
 

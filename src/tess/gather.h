@@ -1,6 +1,7 @@
 #pragma once
 // Gathers the neighbourhood of one quad-mesh face from the CGAL halfedges into a LocalMesh:
 // every face incident to one of its four corners, with the surface boundary marked.
+#include <array>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -15,8 +16,10 @@ namespace fdtess {
 // 0..3, then for each corner k in turn, starting at the face's edge leaving it, each incident
 // face's edge neighbour and diagonal. A vertex that several rings share is met once per ring.
 struct CornerRings {
+  static constexpr int kMaxValence = 28;  // the most faces walk_corner_rings takes at a corner
   int valence[4] = {};
-  std::vector<std::uint32_t> vertices;  // 4 + 2 * (valence[0] + ... + valence[3])
+  int count = 0;  // 4 + 2 * (valence[0] + ... + valence[3])
+  std::array<std::uint32_t, 4 + 8 * kMaxValence> vertices;
 };
 
 class NeighbourhoodGatherer {
@@ -33,11 +36,12 @@ class NeighbourhoodGatherer {
   // halfedges and returns true. Otherwise returns false; gather() handles every case.
   bool gather_interior_regular(FaceIndex face, ControlGrid& grid) const;
 
-  // Walks the rings of the face's corners into `rings` when every face of them is an interior
-  // quad and no edge or point of them is creased, which is what a tabulated plan needs
-  // (face_plan_cache.h). Returns false otherwise, or when a corner has more than `max_valence`
-  // faces. Reads the halfedges alone: no LocalMesh, no search.
-  bool walk_corner_rings(FaceIndex face, int max_valence, CornerRings& rings) const;
+  // Walks the rings of the face's corners into `rings` when every vertex met is a smooth
+  // interior one (QuadMesh::smooth_interior_vertex), so that no edge or point of them is
+  // creased or on the boundary, which is what a tabulated plan needs (face_plan_cache.h).
+  // Returns false otherwise, or when a corner has more than CornerRings::kMaxValence faces.
+  // Reads the halfedges alone: no LocalMesh, no search.
+  bool walk_corner_rings(FaceIndex face, CornerRings& rings) const;
 
   // After gather(): the index gather() gave mesh vertex v in its LocalMesh, or -1.
   int gathered_index(VertexIndex v) const;
