@@ -243,13 +243,22 @@ TEST(RowShare, KeepsTheSamplesTheOwnershipRuleGives) {
                   << "face " << f << " row " << j << " [" << begin << ", " << end << ")";
           for (int i = 0; i <= n; ++i)
             ASSERT_EQ(numbering.owns(f, i, j), owned[j][i]) << "face " << f << " (" << i << ", " << j << ")";
+          // What the vertex pass keeps of a face of the range: what it owns.
+          ASSERT_EQ(run_samples(numbering.kept_in_row(f, 0, j), n, 0, n + 1), marked(owned, j, 0, n + 1))
+              << "face " << f << " row " << j;
         }
       }
       for (ElementBits e = 0; e < 0xFF; ++e) {
         const SampleGrid on = samples_on(e, n);
-        for (int j = 0; j <= n; ++j)
+        for (int j = 0; j <= n; ++j) {
           ASSERT_EQ(run_samples(LatticeNumbering::elements_in_row(e, n, j), n, 0, n + 1), marked(on, j, 0, n + 1))
               << "elements " << int(e) << " row " << j;
+          // What it keeps of a face it imports from: the elements lent, whatever the face owns.
+          if (e != 0) {
+            ASSERT_EQ(run_samples(numbering.kept_in_row(0, e, j), n, 0, n + 1), marked(on, j, 0, n + 1))
+                << "lent " << int(e) << " row " << j;
+          }
+        }
       }
     }
   EXPECT_GT(hole_faces, 0) << "the rule for holes is not exercised";

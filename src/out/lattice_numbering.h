@@ -80,6 +80,12 @@ class LatticeNumbering {
   bool owns(std::uint32_t f, int i, int j) const;
   // The samples of row j on the border elements named (never the interior).
   static RowShare elements_in_row(ElementBits elements, int n, int j) { return row_share(elements, false, n, j); }
+  // The samples of row j of face f that the numbering's vertex buffer holds: the border
+  // elements `lent` of a face it imports from, or (lent 0) what a face of the range owns. The
+  // one choice of every writer of the vertex pass; inline like owned_in_row.
+  RowShare kept_in_row(std::uint32_t f, ElementBits lent, int j) const {
+    return lent ? elements_in_row(lent, n_, j) : owned_in_row(f, j);
+  }
 
   // Samples owned by an earlier face that the part touches: they are indices
   // [first, first + count) of the part, in the owner's row-major order.

@@ -71,9 +71,7 @@ class SampledBounds : public SampleSink {
   void select(ElementBits elements) { import_ = elements; }
   void samples(const SampleSpan& s) override {
     const int n = numbering_.size();
-    const LatticeNumbering::RowShare share =
-        import_ ? LatticeNumbering::elements_in_row(import_, n, s.row) : numbering_.owned_in_row(s.face, s.row);
-    share.for_each_run(n, s.first, s.first + s.count, [&](int begin, int end) {
+    numbering_.kept_in_row(s.face, import_, s.row).for_each_run(n, s.first, s.first + s.count, [&](int begin, int end) {
       float_vertices(s, begin - s.first, end - s.first, UvOrigin::kTop, row_.data());
       bounds.add(std::span<const FloatVertex>(row_.data(), static_cast<std::size_t>(end - begin)));
     });

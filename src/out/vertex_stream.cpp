@@ -56,9 +56,10 @@ class SelectingSink : public SampleSink {
   }
   void samples(const SampleSpan& s) override {
     const int n = numbering_.size();
+    // Chosen before a flush, which could change any memory, so that n_ is read once.
+    const LatticeNumbering::RowShare kept = numbering_.kept_in_row(s.face, import_, s.row);
     if (run_.room() < static_cast<std::size_t>(s.count)) flush();
-    run_.append(s, import_ ? LatticeNumbering::elements_in_row(import_, n, s.row) : numbering_.owned_in_row(s.face, s.row),
-                n, out_.uv_origin());
+    run_.append(s, kept, n, out_.uv_origin());
   }
   // Vertices selected elsewhere (OwnedChunk), after those held: as vertices, or as `count`
   // records with their bounds when the writer has records encoded on the workers.
