@@ -130,11 +130,6 @@ std::string json_head(const std::vector<Part>& parts, const std::vector<Bounds>*
   return j;
 }
 
-Bounds bounds_pass(const Tessellator& tessellator, const LatticeNumbering& numbering,
-                   const std::function<bool()>& cancelled) {
-  return position_bounds(tessellator, numbering, cancelled);
-}
-
 void write_part_data(const Tessellator& tessellator, const LatticeNumbering& numbering,
                      const Part& part, ByteStream& out, const std::function<bool()>& cancelled,
                      Bounds& bounds) {
@@ -198,7 +193,7 @@ WriteResult write_glb(const Tessellator& tessellator, const WriteOptions& option
                                numbering.range().size());
   std::vector<Bounds> first_pass;
   if (result.bounds_pass) {
-    first_pass.push_back(bounds_pass(tessellator, numbering, meter.options().cancelled));
+    first_pass.push_back(position_bounds(tessellator, numbering, meter.options().cancelled));
     std::vector<std::size_t> unused;
     l.json = json_head({l.part}, &first_pass, unused);
     l.json += glb_buffers(l.bin_chunk);
@@ -321,7 +316,7 @@ WriteResult write_gltf_embedded(const Tessellator& tessellator, WorkMeter& meter
   for (std::size_t p = 0; p < ranges.size(); ++p) {
     const LatticeNumbering numbering(quads, n, ranges[p]);
     parts.push_back(make_part(numbering, p, tessellator.has_uvs()));
-    bounds.push_back(bounds_pass(tessellator, numbering, options.cancelled));
+    bounds.push_back(position_bounds(tessellator, numbering, options.cancelled));
   }
   std::vector<std::size_t> unused;
   out.write(json_head(parts, &bounds, unused));
