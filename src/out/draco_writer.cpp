@@ -135,12 +135,7 @@ class BoundsWriter : public VertexWriter {
 // that stores nothing; without texture coordinates, from the faces that reach the extremes.
 Bounds surface_bounds(const Tessellator& tessellator, const std::function<bool()>& cancelled) {
   const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size());
-  if (!tessellator.has_uvs()) {
-    Bounds b = position_bounds(tessellator, numbering, cancelled);
-    // Every vertex of the pass has the texture coordinate (0, 0).
-    if (b.min[0] <= b.max[0]) b.uv_min = b.uv_max = {0, 0};
-    return b;
-  }
+  if (!tessellator.has_uvs()) return position_bounds(tessellator, numbering, cancelled);
   BoundsWriter writer;
   run_vertex_pass(tessellator, numbering, writer, cancelled);
   return writer.bounds;

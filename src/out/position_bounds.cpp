@@ -90,6 +90,15 @@ bool has_zero(const Bounds& b) {
   return false;
 }
 
+// The Bounds of a vertex pass whose vertices all had the texture coordinate (0, 0): b's
+// positions, and that coordinate once there is a vertex.
+Bounds without_uvs(Bounds b) {
+  const Bounds empty;
+  b.uv_min = b.min[0] <= b.max[0] ? std::array<float, 2>{0, 0} : empty.uv_min;
+  b.uv_max = b.min[0] <= b.max[0] ? std::array<float, 2>{0, 0} : empty.uv_max;
+  return b;
+}
+
 }  // namespace
 
 Bounds position_bounds(const Tessellator& tessellator, const LatticeNumbering& numbering,
@@ -142,18 +151,17 @@ Bounds position_bounds(const Tessellator& tessellator, const LatticeNumbering& n
     }
   // Where an extreme is zero, which of -0 and +0 the pass keeps depends on the order of the
   // samples (the first of equal values): only the whole pass gives it.
-  if (has_zero(sink.bounds) || range.size() == 0) {
+  Bounds bounds = sink.bounds;
+  if (has_zero(bounds) || range.size() == 0) {
     BinaryVertexWriter bounds_only(nullptr, false);
     run_vertex_pass(tessellator, numbering, bounds_only, cancelled);
-    if (faces_tessellated) *faces_tessellated = vertex_pass_faces(numbering);
-    return bounds_only.bounds;
+    bounds = bounds_only.bounds;
+    tessellated = vertex_pass_faces(numbering);
+  } else {
+    for (std::uint64_t f = 0; f < vertex_pass_faces(numbering); ++f) check_cancelled(cancelled);
   }
   if (faces_tessellated) *faces_tessellated = tessellated;
-  for (std::uint64_t f = 0; f < vertex_pass_faces(numbering); ++f) check_cancelled(cancelled);
-  Bounds positions;
-  positions.min = sink.bounds.min;
-  positions.max = sink.bounds.max;
-  return positions;
+  return tessellator.has_uvs() ? without_uvs(bounds) : bounds;
 }
 
 }  // namespace fdtess

@@ -13,8 +13,10 @@
 
 namespace fdtess {
 
-// Exactly the position bounds that run_vertex_pass(tessellator, numbering, ...) gives a
-// BinaryVertexWriter, -0 and +0 included. Polls `cancelled` vertex_pass_faces(numbering) times,
+// Exactly the Bounds that run_vertex_pass(tessellator, numbering, ...) gives a
+// BinaryVertexWriter, -0 and +0 included, as if the tessellator had no texture coordinates:
+// the positions, and the UV lanes (0, 0) once there is a vertex (those of the pass itself
+// without texture coordinates). Polls `cancelled` vertex_pass_faces(numbering) times,
 // as that pass does. `faces_tessellated`, when given, is set to the faces it evaluated (every
 // face of the pass where it had to run the whole pass).
 Bounds position_bounds(const Tessellator& tessellator, const LatticeNumbering& numbering,
