@@ -90,6 +90,39 @@ bool has_zero(const Bounds& b) {
   return false;
 }
 
+// The six extremes, e = 0..5: the maximum (e even) or the minimum (e odd) of axis e / 2, each
+// as a value to maximise, so that one comparison serves all six.
+constexpr int kExtremes = 6;
+double reach(const Box& b, int e) { return e & 1 ? -double(b.lo[e / 2]) : double(b.hi[e / 2]); }
+double extreme(const Bounds& b, int e) { return e & 1 ? -double(b.min[e / 2]) : double(b.max[e / 2]); }
+
+// Calls sample(k) for every face k of the range (counted from its first) that may reach an
+// extreme, as `found` (the bounds of the samples so far, sample() adding to them) shows. Two
+// passes, each face's box built once in each: the face that reaches furthest toward each
+// extreme, then every face whose box comes within `margin` of an extreme found. A face left
+// out has every sample short of a value that was written.
+template <class Sample>
+void sample_near_extremes(const ControlBoxes& boxes, FaceRange range, double margin, const Bounds& found,
+                          Sample&& sample) {
+  if (range.size() == 0) return;
+  std::array<std::uint32_t, kExtremes> furthest{};
+  std::array<double, kExtremes> furthest_reach{};
+  for (std::uint32_t k = 0; k < range.size(); ++k) {
+    const Box b = boxes.of(range.first + k);
+    for (int e = 0; e < kExtremes; ++e)
+      if (const double r = reach(b, e); k == 0 || r > furthest_reach[e]) furthest[e] = k, furthest_reach[e] = r;
+  }
+  for (const std::uint32_t k : furthest) sample(k);
+  for (std::uint32_t k = 0; k < range.size(); ++k) {
+    const Box b = boxes.of(range.first + k);
+    for (int e = 0; e < kExtremes; ++e)
+      if (reach(b, e) + margin >= extreme(found, e)) {
+        sample(k);
+        break;
+      }
+  }
+}
+
 // The Bounds of a vertex pass whose vertices all had the texture coordinate (0, 0): b's
 // positions, and that coordinate once there is a vertex.
 Bounds without_uvs(Bounds b) {
@@ -130,25 +163,7 @@ Bounds position_bounds(const Tessellator& tessellator, const LatticeNumbering& n
     ++tessellated;
     worker.run_rows(sink, range.first + k, 0, rows);
   };
-  // For each of the six extremes: the face whose box reaches furthest, then every face whose
-  // box comes within the margin of the extreme its samples and the others' give. A face left
-  // out has every sample short of a value that was written.
-  for (int a = 0; a < 3; ++a)
-    for (const double sign : {1.0, -1.0}) {
-      if (range.size() == 0) break;
-      auto reach = [&](std::uint32_t k) {
-        const Box b = boxes.of(range.first + k);
-        return sign > 0 ? double(b.hi[a]) : -double(b.lo[a]);
-      };
-      std::uint32_t furthest = 0;
-      double furthest_reach = reach(0);
-      for (std::uint32_t k = 1; k < range.size(); ++k)
-        if (const double r = reach(k); r > furthest_reach) furthest = k, furthest_reach = r;
-      sample(furthest);
-      auto extreme = [&] { return sign > 0 ? double(sink.bounds.max[a]) : -double(sink.bounds.min[a]); };
-      for (std::uint32_t k = 0; k < range.size(); ++k)
-        if (!sampled[k] && reach(k) + margin >= extreme()) sample(k);
-    }
+  sample_near_extremes(boxes, range, margin, sink.bounds, sample);
   // Where an extreme is zero, which of -0 and +0 the pass keeps depends on the order of the
   // samples (the first of equal values): only the whole pass gives it.
   Bounds bounds = sink.bounds;
