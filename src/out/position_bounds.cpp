@@ -71,9 +71,7 @@ class SampledBounds : public SampleSink {
   void select(ElementBits elements) { import_ = elements; }
   void samples(const SampleSpan& s) override {
     const int n = numbering_.size();
-    const LatticeNumbering::RowShare share =
-        import_ ? LatticeNumbering::elements_in_row(import_, n, s.row) : numbering_.owned_in_row(s.face, s.row);
-    share.for_each_run(n, s.first, s.first + s.count, [&](int begin, int end) {
+    numbering_.kept_in_row(s.face, import_, s.row).for_each_run(n, s.first, s.first + s.count, [&](int begin, int end) {
       float_vertices(s, begin - s.first, end - s.first, UvOrigin::kTop, row_.data());
       bounds.add(std::span<const FloatVertex>(row_.data(), static_cast<std::size_t>(end - begin)));
     });
@@ -90,6 +88,48 @@ bool has_zero(const Bounds& b) {
   for (int a = 0; a < 3; ++a)
     if (b.min[a] == 0 || b.max[a] == 0) return true;
   return false;
+}
+
+// The six extremes, e = 0..5: the maximum (e even) or the minimum (e odd) of axis e / 2, each
+// as a value to maximise, so that one comparison serves all six.
+constexpr int kExtremes = 6;
+double reach(const Box& b, int e) { return e & 1 ? -double(b.lo[e / 2]) : double(b.hi[e / 2]); }
+double extreme(const Bounds& b, int e) { return e & 1 ? -double(b.min[e / 2]) : double(b.max[e / 2]); }
+
+// Calls sample(k) for every face k of the range (counted from its first) that may reach an
+// extreme, as `found` (the bounds of the samples so far, sample() adding to them) shows. Two
+// passes, each face's box built once in each: the face that reaches furthest toward each
+// extreme, then every face whose box comes within `margin` of an extreme found. A face left
+// out has every sample short of a value that was written.
+template <class Sample>
+void sample_near_extremes(const ControlBoxes& boxes, FaceRange range, double margin, const Bounds& found,
+                          Sample&& sample) {
+  if (range.size() == 0) return;
+  std::array<std::uint32_t, kExtremes> furthest{};
+  std::array<double, kExtremes> furthest_reach{};
+  for (std::uint32_t k = 0; k < range.size(); ++k) {
+    const Box b = boxes.of(range.first + k);
+    for (int e = 0; e < kExtremes; ++e)
+      if (const double r = reach(b, e); k == 0 || r > furthest_reach[e]) furthest[e] = k, furthest_reach[e] = r;
+  }
+  for (const std::uint32_t k : furthest) sample(k);
+  for (std::uint32_t k = 0; k < range.size(); ++k) {
+    const Box b = boxes.of(range.first + k);
+    for (int e = 0; e < kExtremes; ++e)
+      if (reach(b, e) + margin >= extreme(found, e)) {
+        sample(k);
+        break;
+      }
+  }
+}
+
+// The Bounds of a vertex pass whose vertices all had the texture coordinate (0, 0): b's
+// positions, and that coordinate once there is a vertex.
+Bounds without_uvs(Bounds b) {
+  const Bounds empty;
+  b.uv_min = b.min[0] <= b.max[0] ? std::array<float, 2>{0, 0} : empty.uv_min;
+  b.uv_max = b.min[0] <= b.max[0] ? std::array<float, 2>{0, 0} : empty.uv_max;
+  return b;
 }
 
 }  // namespace
@@ -123,39 +163,20 @@ Bounds position_bounds(const Tessellator& tessellator, const LatticeNumbering& n
     ++tessellated;
     worker.run_rows(sink, range.first + k, 0, rows);
   };
-  // For each of the six extremes: the face whose box reaches furthest, then every face whose
-  // box comes within the margin of the extreme its samples and the others' give. A face left
-  // out has every sample short of a value that was written.
-  for (int a = 0; a < 3; ++a)
-    for (const double sign : {1.0, -1.0}) {
-      if (range.size() == 0) break;
-      auto reach = [&](std::uint32_t k) {
-        const Box b = boxes.of(range.first + k);
-        return sign > 0 ? double(b.hi[a]) : -double(b.lo[a]);
-      };
-      std::uint32_t furthest = 0;
-      double furthest_reach = reach(0);
-      for (std::uint32_t k = 1; k < range.size(); ++k)
-        if (const double r = reach(k); r > furthest_reach) furthest = k, furthest_reach = r;
-      sample(furthest);
-      auto extreme = [&] { return sign > 0 ? double(sink.bounds.max[a]) : -double(sink.bounds.min[a]); };
-      for (std::uint32_t k = 0; k < range.size(); ++k)
-        if (!sampled[k] && reach(k) + margin >= extreme()) sample(k);
-    }
+  sample_near_extremes(boxes, range, margin, sink.bounds, sample);
   // Where an extreme is zero, which of -0 and +0 the pass keeps depends on the order of the
   // samples (the first of equal values): only the whole pass gives it.
-  if (has_zero(sink.bounds) || range.size() == 0) {
+  Bounds bounds = sink.bounds;
+  if (has_zero(bounds) || range.size() == 0) {
     BinaryVertexWriter bounds_only(nullptr, false);
     run_vertex_pass(tessellator, numbering, bounds_only, cancelled);
-    if (faces_tessellated) *faces_tessellated = vertex_pass_faces(numbering);
-    return bounds_only.bounds;
+    bounds = bounds_only.bounds;
+    tessellated = vertex_pass_faces(numbering);
+  } else {
+    for (std::uint64_t f = 0; f < vertex_pass_faces(numbering); ++f) check_cancelled(cancelled);
   }
   if (faces_tessellated) *faces_tessellated = tessellated;
-  for (std::uint64_t f = 0; f < vertex_pass_faces(numbering); ++f) check_cancelled(cancelled);
-  Bounds positions;
-  positions.min = sink.bounds.min;
-  positions.max = sink.bounds.max;
-  return positions;
+  return tessellator.has_uvs() ? without_uvs(bounds) : bounds;
 }
 
 }  // namespace fdtess
