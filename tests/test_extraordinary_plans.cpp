@@ -45,10 +45,11 @@ struct Served {
 };
 
 // Plans every face of `quads` that the regular fast path does not take, both ways, at `depth`.
-Served compare_paths(const QuadMesh& quads, int depth) {
+Served compare_paths(const QuadMesh& quads, int depth, std::size_t capacity = FacePlanCache::kDefaultCapacityBytes,
+                     std::size_t* held = nullptr) {
   NeighbourhoodGatherer gatherer(quads), walker(quads);
   FacePlanner planner(BoundaryMode::kEdgeAndCorner, CreaseMethod::kUniform, kMaxValence);
-  FacePlanCache cache;
+  FacePlanCache cache(capacity);
   ExtraordinaryPlans plans(cache, depth);
   LocalMesh neighbourhood, scratch;
   FacePlan gathered, walked;
@@ -75,6 +76,7 @@ Served compare_paths(const QuadMesh& quads, int depth) {
     EXPECT_TRUE(by_table) << "the walk serves only what a table serves";
     if (by_table) expect_identical(gathered, walked);
   }
+  if (held) *held = plans.held_bytes();
   return served;
 }
 
@@ -90,6 +92,18 @@ TEST(ExtraordinaryPlans, ServeEverySmoothClosedIrregularFaceTheGatheredTableServ
       EXPECT_EQ(served.walked, served.gathered) << "no neighbourhood here wraps, so the walk serves them all";
     }
   }
+}
+
+TEST(ExtraordinaryPlans, HoldNoMoreTablesThanTheCacheMayAndLeaveTheRestToTheGatheredPath) {
+  const QuadMesh quads = make_quad_mesh(load_mesh("data/tri_ngon.obj"), BoundaryMode::kEdgeAndCorner);
+  std::size_t roomy_held = 0, tight_held = 0;
+  const Served roomy = compare_paths(quads, 6, 64u << 20, &roomy_held);
+  const Served tight = compare_paths(quads, 6, 48u << 10, &tight_held);
+  EXPECT_EQ(roomy.walked, roomy.gathered);
+  EXPECT_GT(roomy_held, 48u << 10) << "the mesh's tables at depth 6 do not fit the tight cache";
+  EXPECT_LE(tight_held, 48u << 10);
+  EXPECT_GT(tight.walked, 0u);
+  EXPECT_LT(tight.walked, roomy.walked);
 }
 
 TEST(ExtraordinaryPlans, LeaveCreasesAndBoundariesToTheGatheredPath) {

@@ -35,20 +35,19 @@ void ExtraordinaryPlans::learn(FaceIndex face, NeighbourhoodGatherer& gatherer, 
   // generic pattern) would teach a pattern no ordinary face has: wait for an ordinary one.
   if (points != 2 * faces - 16) return;
   layout.learnt = true;
-  layout.table = cache_.table(scratch, 0, depth_, planner);
-  if (!layout.table) return;
+  std::shared_ptr<const LinearFacePlan> table = cache_.table(scratch, 0, depth_, planner);
+  if (!table || held_bytes_ + table->bytes() > cache_.capacity()) return;
   layout.first_step.assign(points, UINT16_MAX);
   for (int step = 0; step < rings_.count; ++step) {
     const int p = gatherer.gathered_index(VertexIndex(rings_.vertices[step]));
-    if (p < 0) {
-      layout.table = nullptr;
-      return;
-    }
+    if (p < 0) return;
     if (layout.first_step[p] == UINT16_MAX) layout.first_step[p] = static_cast<std::uint16_t>(step);
     else layout.repeats.emplace_back(static_cast<std::uint16_t>(step), static_cast<std::uint16_t>(p));
   }
   for (const std::uint16_t s : layout.first_step)
-    if (s == UINT16_MAX) layout.table = nullptr;  // a point the walk does not meet
+    if (s == UINT16_MAX) return;  // a point the walk does not meet
+  held_bytes_ += table->bytes();
+  layout.table = std::move(table);
 }
 
 ExtraordinaryPlans::Layout& ExtraordinaryPlans::layout_for(const int (&valence)[4]) {

@@ -13,6 +13,10 @@
 // distinct): then its gathered LocalMesh would have the same topology and numbering, so the
 // table sees the same points in the same order and the plan is the gathered path's to the
 // bit. Any other face is left to that path.
+//
+// The tables a worker refers to stay alive while it does, evicted from the cache or not, so a
+// worker holds at most the cache's capacity of them; the faces of any further four valences
+// take the gathered path (the same table, so the same bits).
 #include <cstdint>
 #include <memory>
 #include <utility>
@@ -35,6 +39,9 @@ class ExtraordinaryPlans {
   bool plan(FaceIndex face, NeighbourhoodGatherer& gatherer, LocalMesh& scratch, FacePlanner& planner,
             FacePlan& out);
 
+  // Bytes of the tables this one refers to: at most the cache's capacity.
+  std::size_t held_bytes() const { return held_bytes_; }
+
  private:
   struct Layout {
     bool learnt = false;
@@ -50,6 +57,7 @@ class ExtraordinaryPlans {
 
   FacePlanCache& cache_;
   int depth_;
+  std::size_t held_bytes_ = 0;  // of the tables the layouts refer to
   CornerRings rings_;
   // By the four valences, packed; a mesh has few distinct ones, so a short list searched in
   // order, the last one found first.
