@@ -45,10 +45,11 @@ bool NeighbourhoodGatherer::gather_interior_regular(FaceIndex face, ControlGrid&
   };
   HalfedgeIndex out_edge = quads_.first_halfedge[face];
   for (int k = 0; k < 4; ++k, out_edge = m.next(out_edge)) {
-    if (quads_.sharp_vertex[m.source(out_edge).idx()]) return false;  // creases: not a B-spline
+    // Creases leave the B-spline rules; an interior corner has a face on both sides of every
+    // edge at it, so the ring below needs no test for the boundary.
+    if (!quads_.smooth_interior_vertex[m.source(out_edge).idx()]) return false;
     HalfedgeIndex o = out_edge;
     for (int i = 0; i < 4; ++i) {
-      if (m.is_border(o) || m.is_border(m.opposite(o))) return false;
       const int d = (k + i) & 3, d1 = (k + i + 1) & 3;
       const HalfedgeIndex nx = m.next(o);
       if (m.next(m.next(nx)) != m.prev(o)) return false;  // not a quad
