@@ -6,9 +6,10 @@
 // union-find that carries the parity "reversed relative to the root". CGAL's whole-soup
 // repair_polygon_soup is not used: it merges points by position and renumbers points and faces,
 // and its duplicate-face test compares positions; here indices must stay stable and distinct
-// vertices stay distinct. CGAL orients the soup (orient_polygon_soup) and builds the mesh
-// (polygon_soup_to_polygon_mesh); in the sanitizer and fuzzing builds,
-// is_polygon_soup_a_polygon_mesh cross-checks our analysis (CMakeLists.txt).
+// vertices stay distinct. CGAL orients the soup (orient_polygon_soup); the mesh is built by
+// manifold_builder.h, which gives the very mesh CGAL's polygon_soup_to_polygon_mesh gives, in a
+// fraction of the time. In the sanitizer and fuzzing builds, is_polygon_soup_a_polygon_mesh
+// cross-checks our analysis and polygon_soup_to_polygon_mesh our build (CMakeLists.txt).
 #include "mesh/control_mesh.h"
 
 #include <boost/range/iterator_range.hpp>
@@ -22,6 +23,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "mesh/manifold_builder.h"
 #include "util/error.h"
 
 namespace fdtess {
@@ -594,19 +596,6 @@ Polygons polygons_of(const PolygonSoup& soup) {
   return polygons;
 }
 
-// A face's corners as a range CGAL takes (Boost.Range: std::span is not one in C++20).
-using FaceView = boost::iterator_range<const std::uint32_t*>;
-
-std::vector<FaceView> face_views(const PolygonSoup& soup) {
-  std::vector<FaceView> faces;
-  faces.reserve(soup.faces());
-  for (std::size_t f = 0; f < soup.faces(); ++f) {
-    const std::span<const std::uint32_t> c = corners_of(soup, f);
-    faces.emplace_back(c.data(), c.data() + c.size());
-  }
-  return faces;
-}
-
 struct ReversalRecorder : PMP::Default_orientation_visitor {
   std::vector<std::uint8_t>* reversed = nullptr;
   void polygon_orientation_reversed(std::size_t p) { (*reversed)[p] ^= 1; }
@@ -642,6 +631,48 @@ void orient(PolygonSoup& soup, const std::vector<Point3>& points, Polygons& poly
     throw std::logic_error("CGAL's orientation differs from the analysis");
 }
 
+std::vector<Point3> points_of(const PolygonSoup& soup) {
+  std::vector<Point3> points;
+  points.reserve(soup.positions.size());
+  for (const Vec3d& x : soup.positions) points.emplace_back(x[0], x[1], x[2]);
+  return points;
+}
+
+#if FDTESS_CGAL_CROSS_CHECK
+// A face's corners as a range CGAL takes (Boost.Range: std::span is not one in C++20).
+using FaceView = boost::iterator_range<const std::uint32_t*>;
+
+std::vector<FaceView> face_views(const PolygonSoup& soup) {
+  std::vector<FaceView> faces;
+  faces.reserve(soup.faces());
+  for (std::size_t f = 0; f < soup.faces(); ++f) {
+    const std::span<const std::uint32_t> c = corners_of(soup, f);
+    faces.emplace_back(c.data(), c.data() + c.size());
+  }
+  return faces;
+}
+#endif
+
+// The mesh from the soup's corner lists, which the analysis found to be an oriented manifold
+// mesh. The sanitizer and fuzzing builds also have CGAL check the soup and build the mesh its own
+// way, and require the same mesh.
+void build_mesh(const PolygonSoup& soup, SurfaceMesh& mesh) {
+  mesh.reserve(static_cast<SurfaceMesh::size_type>(soup.positions.size()), 0, 0);
+  for (const Vec3d& x : soup.positions) mesh.add_vertex(Point3(x[0], x[1], x[2]));
+#if FDTESS_CGAL_CROSS_CHECK
+  const std::vector<FaceView> faces = face_views(soup);
+  if (!PMP::is_polygon_soup_a_polygon_mesh(faces))
+    throw std::logic_error("soup passed the analysis but CGAL rejects it as a polygon mesh");
+#endif
+  add_manifold_faces(mesh, {soup.face_offsets, soup.face_vertices});
+#if FDTESS_CGAL_CROSS_CHECK
+  SurfaceMesh by_cgal;
+  PMP::polygon_soup_to_polygon_mesh(points_of(soup), faces, by_cgal);
+  if (!same_connectivity(mesh, by_cgal))
+    throw std::logic_error("the control mesh differs from CGAL's build of the same soup");
+#endif
+}
+
 }  // namespace
 
 SoupTopology analyse_soup_topology(const PolygonSoup& soup) { return analyse(soup).topology; }
@@ -669,12 +700,6 @@ ControlMesh build_control_mesh(PolygonSoup soup, const ControlMeshOptions& optio
     remove_duplicates(soup, a, cm);
     a = analyse(soup);  // faces are renumbered
   }
-  const std::vector<Point3> points = [&] {
-    std::vector<Point3> p;
-    p.reserve(soup.positions.size());
-    for (const Vec3d& x : soup.positions) p.emplace_back(x[0], x[1], x[2]);
-    return p;
-  }();
   if (a.topology.misoriented_faces > 0) {
     if (!options.repair) {
       const auto f = static_cast<std::size_t>(
@@ -683,19 +708,9 @@ ControlMesh build_control_mesh(PolygonSoup soup, const ControlMeshOptions& optio
                        "face is oriented against its neighbours (repairs are off)");
     }
     Polygons polygons = polygons_of(soup);
-    orient(soup, points, polygons, a, cm);  // and the soup's corners with them
+    orient(soup, points_of(soup), polygons, a, cm);  // and the soup's corners with them
   }
-  // CGAL reads the faces straight from the soup's corner lists: a vector per face would be a
-  // heap block per face, all fresh memory, copied once and then freed.
-  const std::vector<FaceView> faces = face_views(soup);
-#if FDTESS_CGAL_CROSS_CHECK
-  if (!PMP::is_polygon_soup_a_polygon_mesh(faces))
-    throw std::logic_error("soup passed the analysis but CGAL rejects it as a polygon mesh");
-#endif
-  PMP::polygon_soup_to_polygon_mesh(points, faces, cm.mesh);
-  if (cm.mesh.number_of_faces() != soup.faces() ||
-      cm.mesh.number_of_vertices() != soup.positions.size())
-    throw std::logic_error("CGAL did not build every face of a manifold soup");
+  build_mesh(soup, cm.mesh);
   cm.soup = std::move(soup);
   return cm;
 }

@@ -2,6 +2,7 @@
 
 #include <CGAL/boost/graph/helpers.h>
 
+#include "mesh/manifold_builder.h"
 #include "subd/catmark_rules.h"
 
 namespace fdtess {
@@ -214,6 +215,37 @@ void add_refined_points(const SurfaceMesh& m, const std::vector<Vec3r>& face_pts
   for (FaceIndex f : m.faces()) out.add_vertex(to_point(face_pts[f]));
 }
 
+// The refined mesh's faces: face f's corner k becomes the quad (corner, edge point of the edge
+// leaving it, face point, edge point of the edge entering it), in the control mesh's face and
+// corner order.
+void add_refined_faces(const ControlMesh& control, QuadMesh& q) {
+  const SurfaceMesh& m = control.mesh;
+  const auto nv = static_cast<std::uint32_t>(m.num_vertices()), ne = static_cast<std::uint32_t>(m.num_edges());
+  const std::size_t children = control.soup.face_vertices.size();
+  std::vector<std::uint32_t> offsets(children + 1), corners;
+  corners.reserve(4 * children);
+  q.base_face.reserve(children);
+  q.sub_face.reserve(children);
+  for (std::size_t f = 0; f < control.soup.faces(); ++f) {
+    const auto halfedges = corner_halfedges(control, f);
+    const std::size_t n = halfedges.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      corners.push_back(m.source(halfedges[k]).idx());
+      corners.push_back(nv + m.edge(halfedges[k]).idx());
+      corners.push_back(nv + ne + static_cast<std::uint32_t>(f));
+      corners.push_back(nv + m.edge(halfedges[(k + n - 1) % n]).idx());
+      q.base_face.push_back(static_cast<std::uint32_t>(f));
+      q.sub_face.push_back(static_cast<std::uint32_t>(k));
+    }
+  }
+  for (std::size_t c = 0; c <= children; ++c) offsets[c] = static_cast<std::uint32_t>(4 * c);
+  add_manifold_faces(q.mesh, {offsets, corners});
+  // A face's halfedge runs from its last corner to its first (manifold_builder.h), so the next
+  // one leaves the corner vertex.
+  q.first_halfedge.reserve(children);
+  for (FaceIndex c : q.mesh.faces()) q.first_halfedge.push_back(q.mesh.next(q.mesh.halfedge(c)));
+}
+
 // The refined mesh's tables: each half of a parent edge takes the sharpness decayed at its
 // end vertex, edges inside a parent face are smooth, vertex children decay their sharpness.
 CreaseTables refined_tables(const SurfaceMesh& m, const QuadMesh& q, const CreaseTables& parent,
@@ -257,21 +289,7 @@ QuadMesh make_quad_mesh_of_faces(const ControlMesh& control, BoundaryMode mode, 
   for (FaceIndex f : m.faces()) face_pts[f] = face_centroid(m, f);
   add_refined_points(m, face_pts, mode, tables, creases.method, q.mesh);
 
-  const std::size_t nv = m.num_vertices(), ne = m.num_edges();
-  for (std::size_t f = 0; f < control.soup.faces(); ++f) {
-    const auto corners = corner_halfedges(control, f);
-    const std::size_t n = corners.size();
-    for (std::size_t k = 0; k < n; ++k) {
-      const VertexIndex vp(static_cast<std::uint32_t>(m.source(corners[k]).idx()));
-      const VertexIndex e_out(static_cast<std::uint32_t>(nv + m.edge(corners[k]).idx()));
-      const VertexIndex fp(static_cast<std::uint32_t>(nv + ne + f));
-      const VertexIndex e_in(static_cast<std::uint32_t>(nv + m.edge(corners[(k + n - 1) % n]).idx()));
-      q.mesh.add_face(vp, e_out, fp, e_in);
-      q.first_halfedge.push_back(halfedge_between(q.mesh, vp, e_out));
-      q.base_face.push_back(static_cast<std::uint32_t>(f));
-      q.sub_face.push_back(static_cast<std::uint32_t>(k));
-    }
-  }
+  add_refined_faces(control, q);
   take_tables(q, refined_tables(m, q, tables, mode, creases.method));
   return q;
 }
