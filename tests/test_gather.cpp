@@ -42,26 +42,35 @@ TEST(Gather, FastRegularPathAgreesWithTheGeneralPath) {
 }
 
 
-TEST(Gather, SmoothInteriorVerticesAreTheInteriorOnesWithNoSharpnessAtThemOrTheirEdges) {
+TEST(Gather, SmoothInteriorVerticesAreTheInteriorOnesWithNoSharpnessAtThemOrTheirEdgesAndRegularOnesHaveFourFaces) {
+  std::size_t regular_count = 0;
   for (const char* mesh : {"data/open_grid.obj", "tests/data/osd/catmark_single_crease.obj",
                            "tests/data/osd/catmark_cube_corner4.obj", "data/spot.obj"}) {
     SCOPED_TRACE(mesh);
     const QuadMesh quads = make_quad_mesh(load_mesh(mesh), BoundaryMode::kEdgeAndCorner, {true, CreaseMethod::kUniform});
     const SurfaceMesh& m = quads.mesh;
-    std::size_t smooth = 0, other = 0;
+    std::size_t smooth = 0, other = 0, irregular_smooth = 0;
     for (VertexIndex v : m.vertices()) {
       bool expected = !m.is_isolated(v) && quads.point_crease[v.idx()].vertex == 0.0f;
       if (!m.is_isolated(v))
         for (HalfedgeIndex h : CGAL::halfedges_around_target(m.halfedge(v), m))
           expected = expected && !m.is_border(m.edge(h)) && quads.edge_sharpness[m.edge(h).idx()] == 0.0f;
       EXPECT_EQ(quads.smooth_interior_vertex[v.idx()] != 0, expected) << "vertex " << v.idx();
+      const bool regular = expected && m.degree(v) == 4;
+      EXPECT_EQ(quads.regular_interior_vertex[v.idx()] != 0, regular) << "vertex " << v.idx();
       ++(expected ? smooth : other);
+      regular_count += regular;
+      irregular_smooth += expected && !regular;
     }
     EXPECT_GT(smooth, 0u);
+    if (std::string(mesh) == "data/spot.obj") {
+      EXPECT_GT(irregular_smooth, 0u) << "spot has extraordinary vertices";
+    }
     if (std::string(mesh) != "data/spot.obj") {
       EXPECT_GT(other, 0u) << "the mesh has a boundary or creases";
     }
   }
+  EXPECT_GT(regular_count, 0u);
 }
 
 TEST(Gather, TheCornerRingWalkRefusesAFaceIfAnyVertexItMeetsIsNotSmoothInterior) {

@@ -53,6 +53,7 @@ struct CreaseTables {
   std::vector<PointCrease> point;   // per vertex
   std::vector<std::uint8_t> sharp;  // per vertex, QuadMesh::sharp_vertex
   std::vector<std::uint8_t> smooth_interior;  // per vertex, QuadMesh::smooth_interior_vertex
+  std::vector<std::uint8_t> regular_interior;  // per vertex, QuadMesh::regular_interior_vertex
 };
 
 // Sdc's sharpness values are non-negative and saturate at the infinite value.
@@ -60,10 +61,11 @@ float clamp_sharpness(float s) { return s > 0.0f ? std::min(s, kInfiniteSharpnes
 
 // Completes tables whose edge and point.vertex values are set: boundary edges infinite,
 // boundary corners sharpened under edge-and-corner, Chaikin's sums, the sharp_vertex and
-// smooth_interior_vertex flags.
+// smooth_interior_vertex and regular_interior_vertex flags.
 void finish_tables(const SurfaceMesh& m, BoundaryMode mode, CreaseTables& t) {
   t.sharp.assign(m.num_vertices(), 0);
   t.smooth_interior.assign(m.num_vertices(), 0);
+  t.regular_interior.assign(m.num_vertices(), 0);
   for (auto e : m.edges())
     if (m.is_border(e)) t.edge[e.idx()] = kInfiniteSharpness;
   for (VertexIndex v : m.vertices()) {
@@ -87,6 +89,7 @@ void finish_tables(const SurfaceMesh& m, BoundaryMode mode, CreaseTables& t) {
     if (corner) c.vertex = kInfiniteSharpness;
     t.sharp[v.idx()] = sharp_edge || (is_sharp(c.vertex) && !corner) ? 1 : 0;
     t.smooth_interior[v.idx()] = !border && !any_sharpness && c.vertex == 0.0f ? 1 : 0;
+    t.regular_interior[v.idx()] = t.smooth_interior[v.idx()] && faces == 4 ? 1 : 0;
   }
 }
 
@@ -115,6 +118,7 @@ void take_tables(QuadMesh& q, CreaseTables&& t) {
   q.point_crease = std::move(t.point);
   q.sharp_vertex = std::move(t.sharp);
   q.smooth_interior_vertex = std::move(t.smooth_interior);
+  q.regular_interior_vertex = std::move(t.regular_interior);
 }
 
 // The incident edges' far ends and sharpness and the incident faces' centres of v.

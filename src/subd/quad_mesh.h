@@ -56,6 +56,9 @@ struct QuadMesh {
   // faces whose corners all have it is closed and smooth, edges included (each edge's ends
   // are among the corners), so its subdivision is linear in its points.
   std::vector<std::uint8_t> smooth_interior_vertex;
+  // Per vertex: 1 where it is smooth interior (above) and has 4 faces: a face whose four
+  // corners all have it is a regular B-spline patch.
+  std::vector<std::uint8_t> regular_interior_vertex;
 };
 
 struct CreaseSettings {

@@ -44,10 +44,12 @@ bool NeighbourhoodGatherer::gather_interior_regular(FaceIndex face, ControlGrid&
     return true;
   };
   HalfedgeIndex out_edge = quads_.first_halfedge[face];
+  // The corners' flags first, which settle most irregular faces before any walk. Creases leave
+  // the B-spline rules; an interior corner has a face on both sides of every edge at it, so
+  // the rings below need no test for the boundary, and 4 faces, so each ring closes after 4.
+  for (int k = 0; k < 4; ++k, out_edge = m.next(out_edge))
+    if (!quads_.regular_interior_vertex[m.source(out_edge).idx()]) return false;
   for (int k = 0; k < 4; ++k, out_edge = m.next(out_edge)) {
-    // Creases leave the B-spline rules; an interior corner has a face on both sides of every
-    // edge at it, so the ring below needs no test for the boundary.
-    if (!quads_.smooth_interior_vertex[m.source(out_edge).idx()]) return false;
     HalfedgeIndex o = out_edge;
     for (int i = 0; i < 4; ++i) {
       const int d = (k + i) & 3, d1 = (k + i + 1) & 3;
@@ -57,7 +59,6 @@ bool NeighbourhoodGatherer::gather_interior_regular(FaceIndex face, ControlGrid&
       if (!place(kCorner[k][0] + kDir[d][0] + kDir[d1][0], kCorner[k][1] + kDir[d][1] + kDir[d1][1], m.target(nx)))
         return false;
       o = m.opposite(m.prev(o));
-      if ((o == out_edge) != (i == 3)) return false;  // the corner has other than 4 faces
     }
   }
   for (int s = 0; s < 16; ++s) {
