@@ -48,16 +48,19 @@ void check_face(std::span<const std::uint32_t> c, std::size_t f, std::size_t ver
   if (repeated) reject(face() + " repeats a vertex");
 }
 
-// An edge found so far, filed under its smaller vertex.
+// An edge found so far, filed under its smaller vertex: 8 bytes a corner at most, the builder's
+// largest scratch array.
 struct EdgeSlot {
   std::uint32_t larger;  // the other vertex
-  std::uint32_t edge;
-  std::uint32_t source;  // where the edge's first face walks it from; kNone once it has two faces
+  std::uint32_t edge;    // the edge, and in kFromLarger whether its first face walks it from there
 };
+// Halfedge indices are 32-bit, so an edge number (half a halfedge's) leaves the top bit free.
+constexpr std::uint32_t kFromLarger = std::uint32_t{1} << 31;
 
 // Each corner's halfedge (the one leaving it along its face), numbered as add_face numbers
 // them: edges in the order faces first use them, halfedge 2e the way edge e's first face walks
-// it. Returns the number of edges.
+// it. Refuses a second face that walks an edge the way its first does; a third face the other
+// way gets halfedge 2e + 1 again, which write_faces refuses. Returns the number of edges.
 std::uint32_t number_halfedges(FaceCorners faces, std::size_t vertices,
                                std::vector<std::uint32_t>& corner_halfedge) {
   const std::size_t nf = faces.offsets.size() - 1;
@@ -81,18 +84,18 @@ std::uint32_t number_halfedges(FaceCorners faces, std::size_t vertices,
       EdgeSlot* first = slots.data() + begin[lo];
       EdgeSlot* last = first + filed[lo];
       EdgeSlot* slot = std::find_if(first, last, [hi](const EdgeSlot& s) { return s.larger == hi; });
+      const std::uint32_t from_larger = a == hi ? kFromLarger : 0;
       std::uint32_t h;
       if (slot == last) {
+        if (edges == kFromLarger) reject("more edges than 32-bit halfedge indices can number");
         h = 2 * edges;
-        *slot = {hi, edges++, a};
+        *slot = {hi, edges++ | from_larger};
         ++filed[lo];
       } else {
-        // The edge's second face, which must walk it the other way.
-        if (slot->source == kNone || slot->source == a)
-          reject("edge " + std::to_string(a) + "-" + std::to_string(b) + " of face " +
-                 std::to_string(f) + " is walked twice the same way or used by three faces");
-        h = 2 * slot->edge + 1;
-        slot->source = kNone;
+        if ((slot->edge & kFromLarger) == from_larger)
+          reject("edge " + std::to_string(a) + "-" + std::to_string(b) + " of face " + std::to_string(f) +
+                 " is walked the same way by two faces");
+        h = 2 * (slot->edge & ~kFromLarger) + 1;
       }
       corner_halfedge[faces.offsets[f] + i] = h;
     }
@@ -115,6 +118,9 @@ void write_faces(SurfaceMesh& mesh, FaceCorners faces, std::span<const std::uint
     for (std::size_t i = 0; i < n; ++i) {
       const VertexIndex a(c[i]), b(c[(i + 1) % n]);
       const HalfedgeIndex here = halfedge_at(h[i]);
+      if (!mesh.is_border(here))
+        reject("edge " + std::to_string(a.idx()) + "-" + std::to_string(b.idx()) + " of face " +
+               std::to_string(f) + " is used by more than two faces");
       mesh.set_target(here, b);
       mesh.set_target(mesh.opposite(here), a);
       mesh.set_face(here, face);
