@@ -19,23 +19,10 @@ HalfedgeIndex halfedge_between(const SurfaceMesh& m, VertexIndex a, VertexIndex 
   return CGAL::halfedge(a, b, m).first;
 }
 
-// Corner halfedges of control face f in the soup's corner order: h[k] leaves corner k.
-std::vector<HalfedgeIndex> corner_halfedges(const ControlMesh& c, std::size_t f) {
-  const auto& s = c.soup;
-  const std::size_t n = s.face_size(f), base = s.face_offsets[f];
-  std::vector<HalfedgeIndex> h(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    h[k] = halfedge_between(c.mesh, VertexIndex(s.face_vertices[base + k]),
-                            VertexIndex(s.face_vertices[base + (k + 1) % n]));
-  }
-  return h;
-}
-
-// corner_halfedges(c, f)[0], without the others.
+// The halfedge leaving control face f's corner 0 (edge k then leaves corner k): a face's own
+// halfedge runs from its last corner to its first (manifold_builder.h).
 HalfedgeIndex first_corner_halfedge(const ControlMesh& c, std::size_t f) {
-  const auto& s = c.soup;
-  const std::size_t base = s.face_offsets[f];
-  return halfedge_between(c.mesh, VertexIndex(s.face_vertices[base]), VertexIndex(s.face_vertices[base + 1]));
+  return c.mesh.next(c.mesh.halfedge(FaceIndex(static_cast<std::uint32_t>(f))));
 }
 
 Vec3r face_centroid(const SurfaceMesh& m, FaceIndex f) {
@@ -231,13 +218,13 @@ void add_refined_faces(const ControlMesh& control, QuadMesh& q) {
   q.base_face.reserve(children);
   q.sub_face.reserve(children);
   for (std::size_t f = 0; f < control.soup.faces(); ++f) {
-    const auto halfedges = corner_halfedges(control, f);
-    const std::size_t n = halfedges.size();
-    for (std::size_t k = 0; k < n; ++k) {
-      corners.push_back(m.source(halfedges[k]).idx());
-      corners.push_back(nv + m.edge(halfedges[k]).idx());
+    const std::size_t n = control.soup.face_size(f);
+    HalfedgeIndex leaving = first_corner_halfedge(control, f);
+    for (std::size_t k = 0; k < n; ++k, leaving = m.next(leaving)) {
+      corners.push_back(m.source(leaving).idx());
+      corners.push_back(nv + m.edge(leaving).idx());
       corners.push_back(nv + ne + static_cast<std::uint32_t>(f));
-      corners.push_back(nv + m.edge(halfedges[(k + n - 1) % n]).idx());
+      corners.push_back(nv + m.edge(m.prev(leaving)).idx());
       q.base_face.push_back(static_cast<std::uint32_t>(f));
       q.sub_face.push_back(static_cast<std::uint32_t>(k));
     }
