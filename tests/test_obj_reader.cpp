@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <optional>
+#include <random>
 #include <set>
 #include <sstream>
 #include <streambuf>
@@ -11,6 +15,7 @@
 #include <vector>
 
 #include "io/obj_reader.h"
+#include "io/obj_text.h"
 #include "util/error.h"
 
 namespace {
@@ -224,6 +229,122 @@ TEST(ObjReader, ReadsRealWorldFiles) {
   const PolygonSoup extra = read_obj_file(data_file("draco_extra_vertex.obj"));
   EXPECT_EQ(extra.positions.size(), 10u);  // the unused 10th vertex stays
   EXPECT_EQ(extra.faces(), 3u);
+}
+
+// --- Plain lines -------------------------------------------------------------------------
+// Most lines are read in place by a fast path that takes plain numbers only, and leaves any
+// other line to the field-by-field reading: these are the places where the two must agree.
+
+// A decimal of random length around the limits of the fast path's exact reading (19 digits, a
+// mantissa of 2^53, powers of ten up to 22), within float32's range.
+std::string random_decimal(std::mt19937_64& random) {
+  auto digits = [&random](int count) {
+    std::string s;
+    for (int i = 0; i < count; ++i) s += static_cast<char>('0' + random() % 10);
+    return s;
+  };
+  std::string s = random() % 3 == 0 ? "-" : random() % 5 == 0 ? "+" : "";
+  const int whole = static_cast<int>(random() % 4);
+  s += digits(whole) + "." + digits(static_cast<int>(random() % 24) + (whole == 0 ? 1 : 0));
+  if (random() % 4 == 0) s += "e" + std::to_string(static_cast<int>(random() % 61) - 30);
+  return s;
+}
+
+TEST(ObjPlainLines, CoordinatesAreTheDoublesParseNumberGivesBitForBit) {
+  std::vector<std::string> numbers = {
+      "9007199254740992", "9007199254740993", "9007199254740995", "1e22", "1e23", "1e-22", "1e-23",
+      "1234567890123456789", "12345678901234567890", "0.1", "0.3", "-0", "-0.0", "+.5", "5.", "-.25",
+      "0000000000000000001.5", "00000000000000000001.5", "123456789012345678e-30", "4.9e-324",
+      "2.2250738585072014e-308", "3.4028234e38", "-3.4028234e38", "1E+005", "1e0001", "0.0000001e-7"};
+  std::mt19937_64 random(2024);
+  while (numbers.size() < 3000) numbers.push_back(random_decimal(random));
+  std::string text;
+  for (std::size_t i = 0; i < numbers.size(); i += 3) {
+    text += "v " + numbers[i] + " " + numbers[i + 1] + " " + numbers[i + 2] + "\n";
+  }
+  const PolygonSoup soup = obj(text + "f 1 2 3\n");
+  ASSERT_EQ(soup.positions.size(), numbers.size() / 3);
+  for (std::size_t i = 0; i < numbers.size(); ++i) {
+    const std::optional<double> expected = fdtess::parse_number(numbers[i]);
+    ASSERT_TRUE(expected.has_value()) << numbers[i];
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(soup.positions[i / 3][i % 3]),
+              std::bit_cast<std::uint64_t>(*expected))
+        << numbers[i];
+  }
+}
+
+TEST(ObjPlainLines, AlmostPlainNumbersAreStillErrors) {
+  EXPECT_CONTAINS(obj_error("v 1 2 1e\n"), "test.obj:line 1: column 7: '1e' is not a number");
+  EXPECT_CONTAINS(obj_error("v 1 2 1e+\n"), "column 7: '1e+' is not a number");
+  EXPECT_CONTAINS(obj_error("v 1 2 .\n"), "column 7: '.' is not a number");
+  EXPECT_CONTAINS(obj_error("v 1 2 --1\n"), "column 7: '--1' is not a number");
+  EXPECT_CONTAINS(obj_error("v 1 2 1.5.3\n"), "column 7: '1.5.3' is not a number");
+  EXPECT_CONTAINS(obj_error("v 1 2 3#c\n"), "column 7: '3#c' is not a number");
+  EXPECT_CONTAINS(obj_error(kTriangle + "f 1 2 3#c\n"), "line 4: column 7: '3#c' is not a vertex index");
+}
+
+TEST(ObjPlainLines, IndicesMayCountBackOrHaveLeadingZeros) {
+  const PolygonSoup soup = obj(kSquare + "f -4 -3 -2 -1\nf 0000000001 2 00000000003\n");
+  EXPECT_EQ(face(soup, 0), (std::vector<std::uint32_t>{0, 1, 2, 3}));
+  EXPECT_EQ(face(soup, 1), (std::vector<std::uint32_t>{0, 1, 2}));
+  EXPECT_CONTAINS(obj_error(kSquare + "f 1 2 -0\n"),
+                  "test.obj:line 5: column 7: vertex index 0 is invalid (OBJ indices start at 1)");
+}
+
+TEST(ObjPlainLines, CornersWithEmptyTrailingParts) {
+  // "v/" and "v//" have no texture coordinate, "v/vt/" no normal.
+  const PolygonSoup bare = obj(kTriangle + "f 1/ 2// 3\n");
+  EXPECT_EQ(bare.face_vertices, (std::vector<std::uint32_t>{0, 1, 2}));
+  EXPECT_TRUE(bare.corner_uv.empty());
+  const PolygonSoup uvs = obj(kTriangle + "vt 0 0\nvt 1 0\nvt 0 1\nf 1/3/ 2/2/ 3/1/\n");
+  EXPECT_EQ(face_uvs(uvs, 0), (std::vector<std::uint32_t>{2, 1, 0}));
+}
+
+TEST(ObjPlainLines, BlanksOtherThanTheSpaceSeparateFields) {
+  const PolygonSoup soup = obj("v\t1\v2\f3\nv 1 0 0\t\nv 0 1 0 \t \nf\t1 2\t3\n");
+  EXPECT_EQ(soup.positions[0], (fdtess::Vec3d{1, 2, 3}));
+  EXPECT_EQ(soup.face_vertices, (std::vector<std::uint32_t>{0, 1, 2}));
+}
+
+TEST(ObjPlainLines, ACarriageReturnEndsTheLineEvenBetweenCorners) {
+  // '\r' is a blank to the field-by-field reading, which never sees one inside a line.
+  EXPECT_CONTAINS(obj_error(kSquare + "f 1 2\r3 4\n"),
+                  "test.obj:line 5: a face needs at least 3 corners, this one has 2");
+  const PolygonSoup soup = obj(kSquare + "f 1 2 3\rf 1 3 4\r\n");
+  EXPECT_EQ(soup.face_origin, (std::vector<std::string>{"line 5", "line 6"}));
+}
+
+TEST(ObjPlainLines, FaceLabelsCountEveryLineAcrossEachNewDigit) {
+  // Consecutive faces' labels are counted up in place: 9 to 10, 99 to 100, 999 to 1000, and
+  // after a line that is not a face.
+  std::string text = kTriangle;
+  std::vector<std::string> labels;
+  for (int line = 4; line <= 1200; ++line) {
+    text += line % 7 == 0 ? "# not a face\n" : "f 1 2 3\n";
+    if (line % 7 != 0) labels.push_back("line " + std::to_string(line));
+  }
+  EXPECT_EQ(obj(text).face_origin, labels);
+}
+
+TEST(ObjPlainLines, LinesAndLineEndsAcrossTheReadChunkAreReadWhole) {
+  constexpr std::size_t kChunk = 65536;
+  // A "\r\n" whose '\r' is the first chunk's last byte, so that its '\n' comes with the next.
+  std::string crlf = "v 0 0 0\r\nv 1 0 0\r\nv 1 1 0\r\nv 0 1 0\r\n";
+  crlf += "# " + std::string(kChunk - crlf.size() - 3, 'x') + "\r\n";
+  ASSERT_EQ(crlf[kChunk - 1], '\r');
+  for (int i = 0; i < 3000; ++i) crlf += "f 1 2 3 4\r\n";
+  const PolygonSoup faces = obj(crlf);
+  ASSERT_EQ(faces.faces(), 3000u);
+  EXPECT_EQ(faces.face_origin.front(), "line 6");
+  EXPECT_EQ(faces.face_origin.back(), "line 3005");
+  // A vertex line that the first chunk ends in the middle of.
+  std::string split = kSquare;
+  split += "# " + std::string(kChunk - split.size() - 3 - 5, 'x') + "\n";
+  split += "v 0.25 0.5 0.75\nf 1 2 5\n";
+  ASSERT_EQ(split.substr(kChunk - 5, 5), "v 0.2");
+  const PolygonSoup vertex = obj(split);
+  EXPECT_EQ(vertex.positions[4], (fdtess::Vec3d{0.25, 0.5, 0.75}));
+  EXPECT_EQ(vertex.face_origin, (std::vector<std::string>{"line 7"}));
 }
 
 // --- OpenSubdiv tags ----------------------------------------------------------------------

@@ -55,8 +55,43 @@ std::string line_label(std::size_t line) {
   return std::string(text, static_cast<std::size_t>(end - text));
 }
 
+// The labels line_label makes, for the faces: a face's line usually follows the last face's, as
+// in a mesh of quads, and then the last label's digits are counted up in place instead of the
+// number being converted afresh.
+class LineLabels {
+ public:
+  std::string_view operator()(std::size_t line) {
+    if (line != line_ + 1 || !count_up()) {
+      const char* end = std::to_chars(text_ + kPrefix, text_ + sizeof text_, line).ptr;
+      size_ = static_cast<std::size_t>(end - text_);
+    }
+    line_ = line;
+    return {text_, size_};
+  }
+
+ private:
+  static constexpr std::size_t kPrefix = 5;  // "line "
+
+  // Adds one to the digits; false when they are all nines, and the number grows a digit.
+  bool count_up() {
+    for (std::size_t i = size_; i > kPrefix; --i) {
+      if (text_[i - 1] != '9') {
+        ++text_[i - 1];
+        return true;
+      }
+      text_[i - 1] = '0';
+    }
+    return false;
+  }
+
+  char text_[32] = "line ";
+  std::size_t size_ = kPrefix;
+  std::size_t line_ = 0;  // of the label in text_
+};
+
 // Splits a stream into physical lines ending at "\n", "\r\n" or a lone "\r", holding at most
-// one line and one chunk in memory.
+// one line and one chunk in memory. A line can also be read in place (peek, then
+// consume_line), without being split off first.
 class LineReader {
  public:
   LineReader(std::istream& in, const std::string& file) : in_(in), file_(file) {}
@@ -65,8 +100,18 @@ class LineReader {
   bool next(std::string_view& line);
   std::size_t number() const { return number_; }
 
+  // The bytes not read yet, up to a '\0' after the last (which is not one of them); they may
+  // end inside a line. Valid until the next call of next() or consume_line().
+  const char* peek();
+  // Takes the line starting at peek() as read, up to its end `stop` (its '\n' or '\r').
+  void consume_line(const char* stop);
+
  private:
   bool fill();
+  // Skips the '\n' of a "\r\n" whose '\r' ended the buffer, once the buffer holds more.
+  void skip_pending_lf();
+  // Moves past the line end at buf_[end_at] ("\n", "\r\n" or "\r") and counts the line.
+  void end_line(std::size_t end_at);
 
   std::istream& in_;
   const std::string& file_;
@@ -91,21 +136,13 @@ const char* line_end(const char* first, const char* last) {
 bool LineReader::next(std::string_view& line) {
   std::size_t scanned = 0;  // bytes after begin_ known to hold no line end
   for (;;) {
-    if (skip_lf_ && begin_ < end_) {
-      if (buf_[begin_] == '\n') ++begin_;
-      skip_lf_ = false;
-    }
+    skip_pending_lf();
     const char* first = buf_.data() + begin_;
     const char* last = buf_.data() + end_;
     const char* stop = line_end(first + scanned, last);
     if (stop != last) {
       line = std::string_view(first, static_cast<std::size_t>(stop - first));
-      begin_ = static_cast<std::size_t>(stop - buf_.data()) + 1;
-      if (*stop == '\r') {
-        if (begin_ == end_) skip_lf_ = true;
-        else if (buf_[begin_] == '\n') ++begin_;
-      }
-      ++number_;
+      end_line(static_cast<std::size_t>(stop - buf_.data()));
       return true;
     }
     scanned = static_cast<std::size_t>(last - first);
@@ -119,6 +156,33 @@ bool LineReader::next(std::string_view& line) {
   }
 }
 
+void LineReader::end_line(std::size_t end_at) {
+  begin_ = end_at + 1;
+  if (buf_[end_at] == '\r') {
+    if (begin_ == end_) skip_lf_ = true;
+    else if (buf_[begin_] == '\n') ++begin_;
+  }
+  ++number_;
+}
+
+void LineReader::skip_pending_lf() {
+  if (skip_lf_ && begin_ < end_) {
+    if (buf_[begin_] == '\n') ++begin_;
+    skip_lf_ = false;
+  }
+}
+
+const char* LineReader::peek() {
+  if (buf_.empty()) return "";
+  skip_pending_lf();
+  // While a '\n' may still follow a '\r' that ended the buffer, nothing is ready to be read.
+  return skip_lf_ ? buf_.data() + end_ : buf_.data() + begin_;
+}
+
+void LineReader::consume_line(const char* stop) {
+  end_line(static_cast<std::size_t>(stop - buf_.data()));
+}
+
 // Appends a chunk after the unread bytes (moved to the front); false at the end of input.
 bool LineReader::fill() {
   if (eof_) return false;
@@ -130,11 +194,12 @@ bool LineReader::fill() {
   if (unread > 0) std::memmove(buf_.data(), buf_.data() + begin_, unread);
   begin_ = 0;
   end_ = unread;
-  buf_.resize(unread + kChunkBytes);
+  buf_.resize(unread + kChunkBytes + 1);  // and a byte for the '\0' after the unread bytes
   in_.read(buf_.data() + end_, static_cast<std::streamsize>(kChunkBytes));
   const auto got = static_cast<std::size_t>(in_.gcount());
   if (in_.bad()) throw InputError(file_, line_label(number_ + 1), "read error");
   end_ += got;
+  buf_[end_] = '\0';
   if (!in_) eof_ = true;
   return got > 0;
 }
@@ -185,6 +250,8 @@ class ObjParser {
     soup_.source = source;
   }
   void parse_line(std::string_view line, std::size_t number);
+  // The fast path (see there): a plain line read in place, or null.
+  const char* read_plain_line(const char* line, std::size_t number);
   PolygonSoup finish(std::size_t lines);
   void reserve_for(std::uintmax_t bytes);
 
@@ -201,6 +268,9 @@ class ObjParser {
   std::size_t read_numbers(Fields& fields, std::span<double> keep, std::size_t required,
                            std::string_view statement) const;
   void parse_face(Fields& fields);
+  void add_face();
+  bool read_plain_corners(const char*& p);
+  bool read_plain_corner(const char*& p);
   void parse_corner(std::string_view field, std::size_t column);
   std::uint32_t resolve(std::string_view text, Ref kind, std::size_t column);
   void check_repeated_vertex() const;
@@ -226,6 +296,7 @@ class ObjParser {
   std::size_t normals_ = 0;
   std::vector<PendingRef> pending_;
   std::vector<std::uint32_t> corners_, corner_uvs_;  // the face being read
+  LineLabels face_labels_;
   std::optional<std::pair<bool, std::size_t>> uv_faces_;  // (faces have vt, line of the first)
   std::set<std::string, std::less<>> warned_tags_;
   // Materials: mtllib files are read when named; usemtl names are collected as they come
@@ -332,6 +403,214 @@ void ObjParser::parse_statement(std::string_view keyword, Fields& fields) {
   }
 }
 
+// --- The fast path: plain lines read in place ----------------------------------------------
+// Nearly every line of a large file is `v x y z` or `f a b c ...` of plain numbers. Those are
+// read where they lie in LineReader's buffer, in one pass over their bytes that also finds their
+// end, instead of a scan for the end and then views, searches and conversions field by field.
+// A line of any other shape, or with anything to report, is left to the general code, which
+// reads it afresh and says what is wrong: so the fast path changes nothing that the general
+// code would not change in the same way, and accepts only what the general code reads to the
+// same result. A line it accepts holds no comment, no continuation and no byte that check_text
+// refuses.
+//
+// Its scans stop at the first byte that cannot be part of a plain line, and LineReader's
+// unread bytes (peek) are followed by a '\0', which is such a byte: so they need no test for
+// the end of the buffer at every byte.
+
+// A blank within a line: is_blank but for '\r', which ends a line.
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\v' || c == '\f'; }
+bool ends_line(char c) { return c == '\n' || c == '\r'; }
+
+const char* skip_spaces(const char* p) {
+  while (is_space(*p)) ++p;
+  return p;
+}
+
+// True when a field starts at `p` (after skip_spaces): not the line's end, nor a comment.
+bool at_field(const char* p) { return !ends_line(*p) && *p != '#'; }
+
+// The digits at `p` appended to `number`, which wraps (unsigned, so defined) past 19 digits:
+// callers count them. Returns where they end.
+const char* read_digits(const char* p, std::uint64_t& number) {
+  std::uint64_t n = number;
+  for (;; ++p) {
+    const unsigned digit = static_cast<unsigned char>(*p) - unsigned{'0'};
+    if (digit > 9) break;
+    n = n * 10 + digit;
+  }
+  number = n;
+  return p;
+}
+
+// The exponent of a plain decimal, at `p` just past its 'e' or 'E': a sign and one to three
+// digits (a longer one is far out of read_plain_decimal's range).
+bool read_plain_exponent(const char*& p, std::ptrdiff_t& exponent) {
+  constexpr std::ptrdiff_t kMostDigits = 3;
+  const bool negative = *p == '-';
+  if (*p == '-' || *p == '+') ++p;
+  std::uint64_t magnitude = 0;
+  const char* const digits = p;
+  p = read_digits(p, magnitude);
+  if (p == digits || p - digits > kMostDigits) return false;  // "1e" is not a number
+  exponent = static_cast<std::ptrdiff_t>(magnitude);
+  if (negative) exponent = -exponent;
+  return true;
+}
+
+// A plain decimal at `p`: [+-]digits[.digits][(e|E)[+-]digits] with at most 19 digits before the
+// exponent, a mantissa of at most 2^53 and a power of ten of at most 22 either way. Then its
+// value is `value`, `p` is past it, and true; false for any other number (which parse_number
+// may still read). Nearly every number in real files has this form, and for it Clinger's fast
+// path is exact: the mantissa and the power of ten are both exact doubles, so one
+// multiplication or division, which IEEE arithmetic rounds correctly, gives the correctly
+// rounded value, the one std::from_chars (parse_number) gives. What follows the number is the
+// caller's to check.
+bool read_plain_decimal(const char*& p, double& value) {
+  static constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                            1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                            1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  constexpr std::ptrdiff_t kMostDigits = 19, kMostPower = 22;
+  constexpr std::uint64_t kMostMantissa = std::uint64_t{1} << 53;  // all integers to it are exact
+  const char* s = p;
+  const bool negative = *s == '-';
+  if (*s == '-' || *s == '+') ++s;
+  std::uint64_t mantissa = 0;
+  const char* const whole = s;
+  s = read_digits(s, mantissa);
+  std::ptrdiff_t digits = s - whole, fraction_digits = 0;
+  if (*s == '.') {
+    const char* const fraction = s + 1;
+    s = read_digits(fraction, mantissa);
+    fraction_digits = s - fraction;
+    digits += fraction_digits;
+  }
+  std::ptrdiff_t exponent = 0;
+  if ((*s == 'e' || *s == 'E') && !read_plain_exponent(++s, exponent)) return false;
+  const std::ptrdiff_t power = exponent - fraction_digits;
+  if (digits == 0 || digits > kMostDigits || mantissa > kMostMantissa ||
+      power < -kMostPower || power > kMostPower) {
+    return false;
+  }
+  // So a plain decimal is finite and within float32's range: read_numbers' checks of a kept
+  // coordinate always pass.
+  constexpr double kLargest = kMostMantissa * kPowersOfTen[kMostPower];
+  static_assert(kLargest < std::numeric_limits<float>::max());
+  const auto exact = static_cast<double>(mantissa);
+  const double magnitude = power < 0 ? exact / kPowersOfTen[-power] : exact * kPowersOfTen[power];
+  value = negative ? -magnitude : magnitude;
+  p = s;
+  return true;
+}
+
+// The rest of a v, vt or vn line from `p`, every field a plain decimal: true when there are at
+// least `required`, with the first keep.size() stored and `p` moved to the line's end.
+bool read_plain_numbers(const char*& p, std::span<double> keep, std::size_t required) {
+  const char* s = skip_spaces(p);
+  std::size_t count = 0;
+  while (at_field(s)) {
+    double value = 0;
+    if (!read_plain_decimal(s, value)) return false;
+    if (count < keep.size()) keep[count] = value;
+    ++count;
+    if (!is_space(*s)) break;  // the line's end, or a field that goes on: tested below
+    s = skip_spaces(s + 1);
+  }
+  if (!ends_line(*s) || count < required) return false;
+  p = s;
+  return true;
+}
+
+// A plain OBJ index at `p`: 1 to 10 digits, after a '-' when it counts back from the last
+// element, naming one of the `count` elements read so far; then `index` is it 0-based and `p`
+// is past it. False for any other index (0, past the elements read so far, malformed), which
+// resolve reads and reports.
+bool read_plain_index(const char*& p, std::size_t count, std::uint32_t& index) {
+  constexpr std::ptrdiff_t kMostDigits = 10;  // enough for any uint32
+  const bool relative = *p == '-';
+  const char* const digits = relative ? p + 1 : p;
+  std::uint64_t value = 0;
+  const char* const end = read_digits(digits, value);
+  // A value of 0 is no digits, or index 0.
+  if (end - digits > kMostDigits || value == 0 || value > count) return false;
+  index = static_cast<std::uint32_t>(relative ? count - value : value - 1);
+  p = end;
+  return true;
+}
+
+// The rest of an f line from `p`, every field a plain corner (read_plain_corner), into corners_
+// and corner_uvs_: true with `p` moved to the line's end. False at the first field of any
+// other shape (parse_face then reads the face afresh).
+bool ObjParser::read_plain_corners(const char*& p) {
+  const char* s = skip_spaces(p);
+  while (at_field(s)) {
+    if (!read_plain_corner(s)) return false;
+    if (!is_space(*s)) break;  // the line's end, or a field that goes on: tested below
+    s = skip_spaces(s + 1);
+  }
+  if (!ends_line(*s)) return false;
+  p = s;
+  return true;
+}
+
+// A corner v, v/vt, v//vn or v/vt/vn of plain indices (read_plain_index), as parse_corner reads it.
+bool ObjParser::read_plain_corner(const char*& p) {
+  std::uint32_t index = 0;
+  if (!read_plain_index(p, soup_.positions.size(), index)) return false;
+  corners_.push_back(index);
+  if (*p != '/') return true;
+  if (*++p != '/') {  // v/vt or v/vt/vn
+    if (!read_plain_index(p, soup_.uvs.size(), index)) return false;
+    corner_uvs_.push_back(index);
+    if (*p != '/') return true;
+  }
+  ++p;
+  return read_plain_index(p, normals_, index);  // checked, not kept
+}
+
+// The fast path's entry: the line at `line` (the `number`th) when it is a `v`, `vt`, `vn` or `f`
+// line of plain fields, read and stored as parse_line would; returns its end (its '\n' or
+// '\r'). Null for any other line, and for one not wholly in the buffer, with nothing stored.
+const char* ObjParser::read_plain_line(const char* line, std::size_t number) {
+  // The keyword and a blank (each byte read only when the one before matched, so never past the
+  // '\0' after the unread bytes).
+  const auto keyword_is = [line](std::string_view keyword) {
+    return line[0] == keyword[0] && (keyword.size() == 1 || line[1] == keyword[1]) &&
+           is_space(line[keyword.size()]);
+  };
+  line_ = number;
+  if (keyword_is("v")) {
+    const char* p = line + 1;
+    Vec3d position{};
+    if (soup_.positions.size() >= kMaxElements) return nullptr;
+    if (!read_plain_numbers(p, position, 3)) return nullptr;
+    soup_.positions.push_back(position);
+    return p;
+  }
+  if (keyword_is("f")) {
+    const char* p = line + 1;
+    corners_.clear();
+    corner_uvs_.clear();
+    if (!read_plain_corners(p)) return nullptr;
+    add_face();
+    return p;
+  }
+  if (keyword_is("vt")) {
+    const char* p = line + 2;
+    Vec2d uv{};  // v defaults to 0
+    if (soup_.uvs.size() >= kMaxElements) return nullptr;
+    if (!read_plain_numbers(p, uv, 1)) return nullptr;
+    soup_.uvs.push_back(uv);
+    return p;
+  }
+  if (keyword_is("vn")) {
+    const char* p = line + 2;
+    if (!read_plain_numbers(p, {}, 3)) return nullptr;
+    ++normals_;
+    return p;
+  }
+  return nullptr;
+}
+
 // Reads the remaining fields, all of which must be numbers. The first keep.size() are stored
 // and must be finite; at least `required` must be present.
 std::size_t ObjParser::read_numbers(Fields& fields, std::span<double> keep, std::size_t required,
@@ -365,6 +644,11 @@ void ObjParser::parse_face(Fields& fields) {
   corners_.clear();
   corner_uvs_.clear();
   while (auto field = fields.next()) parse_corner(*field, fields.column(*field));
+  add_face();
+}
+
+// Checks the face in corners_ and corner_uvs_ and appends it to the soup.
+void ObjParser::add_face() {
   if (corners_.size() < 3) {
     fail("a face needs at least 3 corners, this one has " + std::to_string(corners_.size()));
   }
@@ -377,7 +661,7 @@ void ObjParser::parse_face(Fields& fields) {
   soup_.face_vertices.insert(soup_.face_vertices.end(), corners_.begin(), corners_.end());
   soup_.face_offsets.push_back(static_cast<std::uint32_t>(soup_.face_vertices.size()));
   soup_.corner_uv.insert(soup_.corner_uv.end(), corner_uvs_.begin(), corner_uvs_.end());
-  soup_.face_origin.push_back(line_label(line_));
+  soup_.face_origin.emplace_back(face_labels_(line_));
   if (!usemtl_names_.empty()) soup_.face_material.push_back(usemtl_);
 }
 
@@ -818,7 +1102,16 @@ PolygonSoup read_obj_of_size(std::istream& in, const std::string& source_name, c
   parser.reserve_for(bytes);
   std::string joined;
   std::string_view line;
-  while (reader.next(line)) {
+  for (;;) {
+    // Plain lines are read in place (the fast path); the first may start with a byte order
+    // mark, which parse_line looks at.
+    if (reader.number() > 0) {
+      if (const char* end = parser.read_plain_line(reader.peek(), reader.number() + 1)) {
+        reader.consume_line(end);
+        continue;
+      }
+    }
+    if (!reader.next(line)) break;
     const std::size_t number = reader.number();
     if (continues(line) && Fields(line).next().has_value()) {
       joined.assign(line);
