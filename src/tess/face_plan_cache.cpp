@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "tess/forward_difference.h"
+#include "tess/small_patch.h"
 
 namespace fdtess {
 namespace {
@@ -17,11 +18,10 @@ constexpr std::size_t kMaxTabulatedPoints = 64;
 constexpr int kRowsPerPatch = 16;
 constexpr int kRowsPerMaskPoint = 3;  // position, along, across
 
-// Sub-patches of at most this many quads per side, the smallest ones next to an extraordinary
-// corner, are tabulated as their (size + 1)^2 lattice points instead (position and the two
-// tangents, by the B-spline basis there): 9 rows of weights cost less than a patch's row starts
-// and the stepping of its 3 short rows.
-constexpr int kMaxSampledPatchSize = 2;
+// Sub-patches of at most kMaxSampledPatchSize quads per side (small_patch.h), the smallest ones
+// next to an extraordinary corner, are tabulated as their (size + 1)^2 lattice points instead
+// (position and the two tangents, by the B-spline basis there): 9 rows of weights cost less
+// than a patch's row starts and the stepping of its 3 short rows.
 
 
 // Whether every plan of this neighbourhood is linear in its points: no creases, no boundary

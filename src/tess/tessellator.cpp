@@ -12,6 +12,7 @@
 #include "mesh/uv_mesh.h"
 #include "tess/face_uvs.h"
 #include "tess/seam_positions.h"
+#include "tess/small_patch.h"
 #include "tess/whole_patch_emitter.h"
 #include "tess/parallel_tessellation.h"
 #include "util/error.h"
@@ -115,7 +116,8 @@ struct RowsToSink {
   SampleSink& sink;
   std::uint32_t face;
   int length;
-  void row(int j, const Vec3r* positions, const Vec3r* normals, bool unit_normals) {
+  // Inlined into each emitter's loop: a call per row was 10% of a regular face's emission.
+  __attribute__((always_inline)) void row(int j, const Vec3r* positions, const Vec3r* normals, bool unit_normals) {
     for (int first = 0; first < length; first += kSpanCapacity) {
       const int count = std::min(kSpanCapacity, length - first);
       sink.samples({face, j, first, count, positions + first, normals ? normals + first : nullptr, nullptr,
@@ -123,6 +125,31 @@ struct RowsToSink {
     }
   }
 };
+
+// Rows [row_begin, row_end) of a plan that is_point_lattice() takes, of at most
+// kSpanCapacity points each: the points' values as they are, the normals with no promise
+// (SpanBuffer's point() makes none either, so the bytes are the same as through FaceEmitter).
+void emit_point_rows(const FacePlan& plan, int row_begin, int row_end, bool normals, SpanArrays& spans,
+                     RowsToSink& rows) {
+  const int n = plan.size + 1;
+  for (int j = row_begin; j < row_end; ++j) {
+    const PlacedPoint* row = plan.points.data() + static_cast<std::size_t>(j) * n;
+    for (int i = 0; i < n; ++i) {
+      spans.positions[i] = row[i].sample.position;
+      spans.normals[i] = row[i].sample.normal;
+    }
+    rows.row(j, spans.positions, normals ? spans.normals : nullptr, false);
+  }
+}
+
+// Rows [row_begin, row_end) of a whole-face patch small enough to sample (small_patch.h).
+void emit_sampled_rows(const PlacedPatch& patch, int row_begin, int row_end, bool normals, SpanArrays& spans,
+                       RowsToSink& rows) {
+  const int n = patch.size + 1;
+  sample_whole_patch_rows(patch, spans.positions, normals ? spans.normals : nullptr);
+  for (int j = row_begin; j < row_end; ++j)
+    rows.row(j, spans.positions + j * n, normals ? spans.normals + j * n : nullptr, false);
+}
 
 // "line 12" (or "mesh 0 primitive 1") for face f of the control mesh, else "face f".
 std::string face_place(const PolygonSoup& soup, std::size_t f) {
@@ -262,6 +289,8 @@ void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin
           throw std::logic_error("face " + std::to_string(f) + ": incomplete neighbourhood");
       }
     }
+    // FaceEmitter takes a small face's samples as points; the rows below sample it themselves.
+    if (st.uvs && samples_whole_patch(st.plan)) sample_whole_patch(st.plan);
     st.planned_face = f;
   }
   const auto id = static_cast<std::uint32_t>(f);
@@ -270,9 +299,15 @@ void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin
     st.uvs->begin(id);
     st.borrowed->begin(tess_.seams_.of(id));
   }
-  if (!st.uvs && WholePatchEmitter::takes(st.plan)) {
+  if (!st.uvs && samples_whole_patch(st.plan)) {
+    RowsToSink rows{sink, id, st.plan.size + 1};
+    emit_sampled_rows(st.plan.patches[0], row_begin, row_end, st.normals, st.spans, rows);
+  } else if (!st.uvs && WholePatchEmitter::takes(st.plan)) {
     RowsToSink rows{sink, id, st.plan.size + 1};
     st.whole_patch.emit(st.plan.patches[0], row_begin, row_end, rows);
+  } else if (!st.uvs && st.plan.size < kSpanCapacity && is_point_lattice(st.plan)) {
+    RowsToSink rows{sink, id, st.plan.size + 1};
+    emit_point_rows(st.plan, row_begin, row_end, st.normals, st.spans, rows);
   } else if (st.uvs) {
     SpanBuffer<true> buffer(sink, st.normals, st.uvs.get(), st.borrowed.get(), st.spans);
     buffer.begin(id);

@@ -1,0 +1,138 @@
+#include "tess/small_patch.h"
+
+#include "tess/whole_patch_emitter.h"
+
+namespace fdtess {
+namespace {
+
+constexpr int kMaxPoints = kMaxSampledPatchSize + 1;  // lattice points per side
+
+// The uniform cubic B-spline basis and its derivative (bspline_basis, forward_difference.h) at
+// t = k / size, k = 0 .. size, as constants, so that the terms of zero weight (a third of them)
+// are left out when the loops below are unrolled.
+struct LatticeBasis {
+  double value[kMaxPoints][4];
+  double slope[kMaxPoints][4];
+};
+
+constexpr LatticeBasis lattice_basis(int size) {
+  LatticeBasis b{};
+  for (int k = 0; k <= size; ++k) {
+    const double t = double(k) / size, s = 1 - t;
+    b.value[k][0] = s * s * s / 6;
+    b.value[k][1] = (3 * t * t * t - 6 * t * t + 4) / 6;
+    b.value[k][2] = (-3 * t * t * t + 3 * t * t + 3 * t + 1) / 6;
+    b.value[k][3] = t * t * t / 6;
+    b.slope[k][0] = -s * s / 2;
+    b.slope[k][1] = (3 * t * t - 4 * t) / 2;
+    b.slope[k][2] = (-3 * t * t + 2 * t + 1) / 2;
+    b.slope[k][3] = t * t / 2;
+  }
+  return b;
+}
+
+template <int kSize>
+inline constexpr LatticeBasis kBasis = lattice_basis(kSize);
+
+// GCC's generic vectors (as in face_plan_cache.cpp): a 3-vector and a zero lane to a register
+// with AVX, two halves on the baseline. The helpers take and give them by reference and are
+// always inlined into each clone, so no call passes a vector across the two clones' calling
+// conventions.
+typedef double V4d __attribute__((vector_size(32)));
+
+// out = sum of w[k] p[k] over the nonzero weights, in the order of k.
+inline __attribute__((always_inline)) void weighted(const double (&w)[4], const V4d* const p[4], V4d& out) {
+  out = V4d{};
+  bool first = true;
+#pragma GCC unroll 4
+  for (int k = 0; k < 4; ++k) {
+    if (w[k] == 0) continue;
+    out = first ? w[k] * *p[k] : out + w[k] * *p[k];
+    first = false;
+  }
+}
+
+inline __attribute__((always_inline)) void store(const V4d& v, Vec3r& out) { out = {v[0], v[1], v[2]}; }
+
+inline __attribute__((always_inline)) void unit_normal(const Vec3r& along, const Vec3r& across, Vec3r& out) {
+  out = normalized(cross(along, across));
+}
+
+// The positions and unit normals at the (kSize + 1)^2 lattice points, in row order (and the
+// tangents, when `along` is not null): first the four column curves and their slopes at each
+// row's v, then each point along its row.
+template <int kSize>
+inline __attribute__((always_inline)) void sample(const Vec3r* grid, Vec3r* positions, Vec3r* normals,
+                                                  Vec3r* along, Vec3r* across) {
+  constexpr int n = kSize + 1;
+  constexpr const LatticeBasis& basis = kBasis<kSize>;
+  V4d p[16];
+#pragma GCC unroll 16
+  for (int s = 0; s < 16; ++s) p[s] = V4d{grid[s].x, grid[s].y, grid[s].z, 0.0};
+#pragma GCC unroll 3
+  for (int j = 0; j < n; ++j) {
+    V4d column[4], slope[4];
+#pragma GCC unroll 4
+    for (int a = 0; a < 4; ++a) {
+      const V4d* const points[4] = {&p[a], &p[4 + a], &p[8 + a], &p[12 + a]};
+      weighted(basis.value[j], points, column[a]);
+      weighted(basis.slope[j], points, slope[a]);
+    }
+    const V4d* const columns[4] = {&column[0], &column[1], &column[2], &column[3]};
+    const V4d* const slopes[4] = {&slope[0], &slope[1], &slope[2], &slope[3]};
+#pragma GCC unroll 3
+    for (int i = 0; i < n; ++i) {
+      const int k = j * n + i;
+      V4d v;
+      Vec3r du, dv;
+      weighted(basis.value[i], columns, v);
+      store(v, positions[k]);
+      weighted(basis.slope[i], columns, v);
+      store(v, du);
+      weighted(basis.value[i], slopes, v);
+      store(v, dv);
+      if (normals) unit_normal(du, dv, normals[k]);
+      if (along) {
+        along[k] = du;
+        across[k] = dv;
+      }
+    }
+  }
+}
+
+__attribute__((target_clones("avx2", "default")))
+void sample_lattice(const Vec3r* grid, int size, Vec3r* positions, Vec3r* normals, Vec3r* along, Vec3r* across) {
+  if (size == 1) sample<1>(grid, positions, normals, along, across);
+  else sample<2>(grid, positions, normals, along, across);
+}
+
+}  // namespace
+
+void sample_whole_patch(FacePlan& plan) {
+  const ControlGrid grid = plan.patches[0].grid;
+  const int n = plan.size + 1;
+  Vec3r positions[kMaxPoints * kMaxPoints], normals[kMaxPoints * kMaxPoints];
+  Vec3r along[kMaxPoints * kMaxPoints], across[kMaxPoints * kMaxPoints];
+  sample_lattice(grid.data(), plan.size, positions, normals, along, across);
+  plan.patches.clear();
+  plan.points.clear();
+  for (int k = 0; k < n * n; ++k)
+    plan.points.push_back({k % n, k / n, {positions[k], normals[k], along[k], across[k], true}});
+}
+
+void sample_whole_patch_rows(const PlacedPatch& patch, Vec3r* positions, Vec3r* normals) {
+  sample_lattice(patch.grid.data(), patch.size, positions, normals, nullptr, nullptr);
+}
+
+bool is_point_lattice(const FacePlan& plan) {
+  const int n = plan.size + 1;
+  if (!plan.patches.empty() || plan.points.size() != static_cast<std::size_t>(n) * static_cast<std::size_t>(n))
+    return false;
+  const PlacedPoint* point = plan.points.data();
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i, ++point)
+      if (point->i != i || point->j != j) return false;
+  return true;
+}
+
+}  // namespace fdtess
