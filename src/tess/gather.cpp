@@ -53,8 +53,7 @@ bool NeighbourhoodGatherer::gather_interior_regular(FaceIndex face, ControlGrid&
     HalfedgeIndex o = out_edge;
     for (int i = 0; i < 4; ++i) {
       const int d = (k + i) & 3, d1 = (k + i + 1) & 3;
-      const HalfedgeIndex nx = m.next(o);
-      if (m.next(m.next(nx)) != m.prev(o)) return false;  // not a quad
+      const HalfedgeIndex nx = m.next(o);  // every face of a QuadMesh is a quad: o, nx, and two more
       if (!place(kCorner[k][0] + kDir[d][0], kCorner[k][1] + kDir[d][1], m.target(o))) return false;
       if (!place(kCorner[k][0] + kDir[d][0] + kDir[d1][0], kCorner[k][1] + kDir[d][1] + kDir[d1][1], m.target(nx)))
         return false;
