@@ -29,6 +29,7 @@
 #include "io/mtl_reader.h"
 #include "io/obj_text.h"
 #include "util/error.h"
+#include "util/repeated_value.h"
 
 namespace fdtess {
 namespace {
@@ -40,10 +41,6 @@ constexpr std::size_t kChunkBytes = std::size_t{1} << 16;
 constexpr std::size_t kMaxLineBytes = std::size_t{1} << 26;
 // Indices and counts are stored as uint32.
 constexpr std::int64_t kMaxElements = std::numeric_limits<std::uint32_t>::max();
-// Up to this many corners, a face is checked for a repeated vertex pair by pair; above it, by
-// sorting a copy.
-constexpr std::size_t kPairwiseRepeatCheck = 16;
-
 // The name used for the input in messages: InputError prints "<stdin>" for an empty name.
 std::string message_name(const std::string& source) { return source == "-" ? "" : source; }
 
@@ -717,20 +714,7 @@ std::uint32_t ObjParser::resolve(std::string_view text, Ref kind, std::size_t co
 }
 
 void ObjParser::check_repeated_vertex() const {
-  std::optional<std::uint32_t> repeated;
-  if (corners_.size() <= kPairwiseRepeatCheck) {
-    for (std::size_t i = 0; i < corners_.size() && !repeated; ++i) {
-      for (std::size_t j = i + 1; j < corners_.size(); ++j) {
-        if (corners_[i] == corners_[j]) repeated = corners_[i];
-      }
-    }
-  } else {
-    std::vector<std::uint32_t> sorted = corners_;
-    std::sort(sorted.begin(), sorted.end());
-    auto it = std::adjacent_find(sorted.begin(), sorted.end());
-    if (it != sorted.end()) repeated = *it;
-  }
-  if (repeated) {
+  if (const std::optional<std::uint32_t> repeated = repeated_value(corners_)) {
     fail("the face uses vertex " + std::to_string(*repeated + 1) +
          " more than once; a degenerate face cannot be subdivided");
   }

@@ -15,14 +15,12 @@
 #include <string>
 #include <vector>
 
+#include "util/repeated_value.h"
+
 namespace fdtess {
 namespace {
 
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
-// Up to this many corners a face is checked for a repeated vertex pair by pair, above it by
-// sorting a copy.
-constexpr std::size_t kPairwiseCheck = 16;
-
 [[noreturn]] void reject(const std::string& what) {
   throw std::logic_error("not an oriented manifold mesh: " + what);
 }
@@ -36,16 +34,7 @@ void check_face(std::span<const std::uint32_t> c, std::size_t f, std::size_t ver
   if (c.size() < 3) reject(face() + " has fewer than 3 corners");
   for (std::uint32_t v : c)
     if (v >= vertices) reject(face() + " names vertex " + std::to_string(v) + " of " + std::to_string(vertices));
-  bool repeated = false;
-  if (c.size() <= kPairwiseCheck) {
-    for (std::size_t i = 0; i < c.size(); ++i)
-      for (std::size_t j = 0; j < i; ++j) repeated |= c[i] == c[j];
-  } else {
-    std::vector<std::uint32_t> sorted(c.begin(), c.end());
-    std::sort(sorted.begin(), sorted.end());
-    repeated = std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end();
-  }
-  if (repeated) reject(face() + " repeats a vertex");
+  if (repeated_value(c)) reject(face() + " repeats a vertex");
 }
 
 // An edge found so far, filed under its smaller vertex: 8 bytes a corner at most, the builder's
