@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
@@ -47,11 +48,9 @@ void print_warnings(const PolygonSoup& soup) {
   for (const std::string& w : soup.warnings) std::cerr << "fdtess: warning: " << w << "\n";
 }
 
-void print_stats(const ControlMesh& control, const Tessellator& tessellator, int depth,
-                 BoundaryMode boundary, UvMode uv, const WriteResult& written, double seconds) {
-  TopologyOptions topology;
-  topology.boundary = boundary;
-  const TopologyReport report = report_topology(control, topology);
+// `report`: the control mesh's, made before the tessellator took its connectivity.
+void print_stats(const ControlMesh& control, const TopologyReport& report, const Tessellator& tessellator,
+                 int depth, UvMode uv, const WriteResult& written, double seconds) {
   const Tessellator::PatchCounts patches = tessellator.patch_counts();
   nlohmann::json j;
   j["input_faces"] = control.soup.faces();
@@ -122,8 +121,14 @@ int run_tessellate(const TessellateOptions& options) {
   say(options, "read " + display_name(options.input) + ": " + std::to_string(soup.faces()) +
                    " faces (" + seconds_text(start) + ")");
   const auto build_start = std::chrono::steady_clock::now();
-  const ControlMesh control = build_control_mesh(std::move(soup));
+  ControlMesh control = build_control_mesh(std::move(soup));
   const std::string build_seconds = seconds_text(build_start);
+  std::optional<TopologyReport> report;
+  if (options.stats) {
+    TopologyOptions topology;
+    topology.boundary = boundary;
+    report = report_topology(control, topology);
+  }
 
   TessellationOptions tess;
   tess.depth = options.depth;
@@ -133,7 +138,9 @@ int run_tessellate(const TessellateOptions& options) {
   tess.normals = true;
   tess.threads = options.threads;
   const auto setup_start = std::chrono::steady_clock::now();
-  const Tessellator tessellator(control, tess);
+  // The tessellator takes an all-quad mesh's connectivity instead of copying it: only the soup
+  // is read from here on.
+  const Tessellator tessellator(control, tess, ControlMeshUse::kTake);
   say_plan(options, tessellator, build_seconds, seconds_text(setup_start));
 
   ProgressBar bar("faces", progress_enabled(options.progress));
@@ -170,7 +177,7 @@ int run_tessellate(const TessellateOptions& options) {
   if (options.stats) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    print_stats(control, tessellator, options.depth, boundary, options.uv, written, seconds);
+    print_stats(control, *report, tessellator, options.depth, options.uv, written, seconds);
   }
   return static_cast<int>(ExitCode::kOk);
 }

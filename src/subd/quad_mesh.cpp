@@ -149,10 +149,11 @@ Vec3r vertex_point(const SurfaceMesh& m, VertexIndex v, const std::vector<Vec3r>
   return ((n - 2.0) / n) * p + (1.0 / (n * n)) * (neighbours + centres);
 }
 
-QuadMesh copy_quads(const ControlMesh& control, CreaseTables&& tables) {
+// The control mesh's own faces: its connectivity copied, or moved out of `taken` (the same
+// mesh as control's).
+QuadMesh copy_quads(const ControlMesh& control, CreaseTables&& tables, SurfaceMesh* taken) {
   QuadMesh q;
   take_tables(q, std::move(tables));
-  q.mesh = control.mesh;
   const std::size_t nf = control.soup.faces();
   q.first_halfedge.resize(nf);
   q.base_face.resize(nf);
@@ -161,6 +162,8 @@ QuadMesh copy_quads(const ControlMesh& control, CreaseTables&& tables) {
     q.first_halfedge[f] = first_corner_halfedge(control, f);
     q.base_face[f] = static_cast<std::uint32_t>(f);
   }
+  if (taken) q.mesh = std::move(*taken);
+  else q.mesh = control.mesh;
   return q;
 }
 
@@ -270,9 +273,11 @@ void mark_holes(const PolygonSoup& soup, QuadMesh& q) {
 }
 
 
-QuadMesh make_quad_mesh_of_faces(const ControlMesh& control, BoundaryMode mode, const CreaseSettings& creases) {
+// `taken`: control's own mesh, to be moved rather than copied, or null.
+QuadMesh make_quad_mesh_of_faces(const ControlMesh& control, BoundaryMode mode, const CreaseSettings& creases,
+                                 SurfaceMesh* taken) {
   CreaseTables tables = control_tables(control, mode, creases);
-  if (all_quads(control)) return copy_quads(control, std::move(tables));
+  if (all_quads(control)) return copy_quads(control, std::move(tables), taken);
   const SurfaceMesh& m = control.mesh;
   QuadMesh q;
   q.refined = true;
@@ -288,7 +293,13 @@ QuadMesh make_quad_mesh_of_faces(const ControlMesh& control, BoundaryMode mode, 
 }  // namespace
 
 QuadMesh make_quad_mesh(const ControlMesh& control, BoundaryMode mode, const CreaseSettings& creases) {
-  QuadMesh q = make_quad_mesh_of_faces(control, mode, creases);
+  QuadMesh q = make_quad_mesh_of_faces(control, mode, creases, nullptr);
+  mark_holes(control.soup, q);
+  return q;
+}
+
+QuadMesh take_quad_mesh(ControlMesh& control, BoundaryMode mode, const CreaseSettings& creases) {
+  QuadMesh q = make_quad_mesh_of_faces(control, mode, creases, &control.mesh);
   mark_holes(control.soup, q);
   return q;
 }

@@ -75,4 +75,10 @@ bool all_quads(const ControlMesh& control);
 // tags naming an edge the mesh does not have are ignored, as OpenSubdiv ignores them.
 QuadMesh make_quad_mesh(const ControlMesh& control, BoundaryMode mode, const CreaseSettings& creases = {});
 
+// The same, but an all-quad control mesh's Surface_mesh becomes the quad mesh's, moved rather
+// than copied (its halfedges, 16 bytes each, are the largest array of a run), and
+// `control.mesh` is left empty; the soup stays. A mesh with other faces is refined as above
+// and left as it is.
+QuadMesh take_quad_mesh(ControlMesh& control, BoundaryMode mode, const CreaseSettings& creases = {});
+
 }  // namespace fdtess

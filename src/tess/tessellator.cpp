@@ -188,6 +188,16 @@ void check_valences(const ControlMesh& control, bool refined) {
 
 Tessellator::Tessellator(const ControlMesh& control, const TessellationOptions& options)
     : options_(options), plan_cache_(std::make_shared<FacePlanCache>(options.plan_cache_bytes)) {
+  build(control, nullptr);
+}
+
+Tessellator::Tessellator(ControlMesh& control, const TessellationOptions& options, ControlMeshUse use)
+    : options_(options), plan_cache_(std::make_shared<FacePlanCache>(options.plan_cache_bytes)) {
+  build(control, use == ControlMeshUse::kTake ? &control : nullptr);
+}
+
+void Tessellator::build(const ControlMesh& control, ControlMesh* owner) {
+  const TessellationOptions& options = options_;
   const bool quads = all_quads(control);
   if (options.depth < 0 || options.depth > kMaxDepth)
     throw UsageError("depth " + std::to_string(options.depth) + " is out of range 0.." + std::to_string(kMaxDepth));
@@ -196,22 +206,27 @@ Tessellator::Tessellator(const ControlMesh& control, const TessellationOptions& 
   check_valences(control, !quads);
   if (options.crease_method) crease_method_ = *options.crease_method;
   else if (control.soup.crease_method == "chaikin") crease_method_ = CreaseMethod::kChaikin;
-  quads_ = make_quad_mesh(control, options.boundary, {options.creases, crease_method_});
+  // The UV mesh is built from the control mesh's connectivity, so before that may be taken.
+  std::optional<UvMesh> uv;
+  if (options.uv != UvMode::kNone && !control.soup.corner_uv.empty())
+    uv = build_uv_mesh(control, options.uv, options.boundary, options.creases);
+  const CreaseSettings creases{options.creases, crease_method_};
+  // From here on control.mesh may be empty: only its soup is read.
+  quads_ = owner ? take_quad_mesh(*owner, options.boundary, creases) : make_quad_mesh(control, options.boundary, creases);
   face_depth_ = quads ? options.depth : options.depth - 1;
   for (VertexIndex v : quads_.mesh.vertices())
     max_valence_ = std::max(max_valence_, static_cast<int>(quads_.mesh.degree(v)));
   if (max_valence_ > kMaxValence)
     throw InputError(control.soup.source, "", "a vertex has " + std::to_string(max_valence_) +
                      " edges; at most " + std::to_string(kMaxValence) + " are supported");
-  if (options.uv != UvMode::kNone && !control.soup.corner_uv.empty()) set_up_uvs(control);
+  if (uv) set_up_uvs(control.soup, std::move(*uv));
 }
 
-void Tessellator::set_up_uvs(const ControlMesh& control) {
-  UvMesh uv = build_uv_mesh(control, options_.uv, options_.boundary, options_.creases);
+void Tessellator::set_up_uvs(const PolygonSoup& soup, UvMesh&& uv) {
   uv_seam_edges_ = uv.seam_edges;
   if (options_.uv == UvMode::kLinear) {
-    uv_quads_ = make_quad_mesh(uv.control, uv.boundary);
-    linear_uvs_ = linear_corner_uvs(control.soup, quads_);
+    uv_quads_ = take_quad_mesh(uv.control, uv.boundary);
+    linear_uvs_ = linear_corner_uvs(soup, quads_);
   } else {
     TessellationOptions o;
     o.depth = options_.depth;
@@ -220,7 +235,7 @@ void Tessellator::set_up_uvs(const ControlMesh& control) {
     o.creases = true;
     o.crease_method = crease_method_;
     o.uv = UvMode::kNone;
-    uv_tessellator_ = std::make_unique<Tessellator>(uv.control, o);
+    uv_tessellator_ = std::make_unique<Tessellator>(uv.control, o, ControlMeshUse::kTake);
   }
   has_uvs_ = true;
   seams_ = SeamSources(quads_, welding_mesh());

@@ -18,6 +18,7 @@
 namespace fdtess {
 
 class FacePlanCache;
+struct UvMesh;
 
 struct TessellationOptions {
   int depth = 3;  // 0..kMaxDepth; at least 1 for a mesh with non-quad faces
@@ -38,10 +39,19 @@ struct TessellationOptions {
   std::size_t plan_cache_bytes = std::size_t{1} << 20;
 };
 
+// What a Tessellator may do with the control mesh it is made from.
+enum class ControlMeshUse {
+  kCopy,  // leave it as it is: an all-quad mesh's connectivity is copied into the quad mesh
+  kTake,  // an all-quad mesh's Surface_mesh becomes the quad mesh, leaving control.mesh empty
+          // (its soup stays); no second copy of the largest array of a run
+};
+
 class Tessellator {
  public:
   // Throws UsageError when the depth is out of range for this mesh.
   Tessellator(const ControlMesh& control, const TessellationOptions& options);
+  // The same, taking the control mesh's connectivity when `use` says so.
+  Tessellator(ControlMesh& control, const TessellationOptions& options, ControlMeshUse use);
 
   const QuadMesh& quad_mesh() const { return quads_; }
   // Quads per side of each face of quad_mesh().
@@ -70,7 +80,9 @@ class Tessellator {
 
  private:
   friend class TessellationWorker;
-  void set_up_uvs(const ControlMesh& control);
+  // `owner`: &control when its mesh may be taken (ControlMeshUse::kTake), else null.
+  void build(const ControlMesh& control, ControlMesh* owner);
+  void set_up_uvs(const PolygonSoup& soup, UvMesh&& uv);
   QuadMesh quads_;
   TessellationOptions options_;
   // Texture coordinates: smooth modes tessellate the UV mesh (uv_mesh.h) with a tessellator of
