@@ -55,9 +55,9 @@ std::vector<Primitive> build_primitives(const GltfDocument& doc, const AssetPlan
     if (options.warn)
       for (const std::string& w : soup.warnings) options.warn(w);
     result.input_faces += soup.faces();
-    const ControlMesh control = build_control_mesh(std::move(soup));
+    ControlMesh control = build_control_mesh(std::move(soup));
     Primitive p;
-    p.tessellator = std::make_unique<Tessellator>(control, options.tessellation);
+    p.tessellator = std::make_unique<Tessellator>(control, options.tessellation, ControlMeshUse::kTake);
     const auto numbering = p.numbering();
     p.part.vertices = numbering->vertex_count();
     p.part.indices = 3 * numbering->triangle_count();

@@ -54,6 +54,12 @@ struct FacePlan {
   bool regular() const { return patches.size() == 1 && patches[0].size == size; }
 };
 
+// Whether a plan is one patch over the whole lattice, with no mask points.
+inline bool is_whole_patch(const FacePlan& plan) {
+  return plan.points.empty() && plan.patches.size() == 1 && plan.patches[0].i0 == 0 &&
+         plan.patches[0].j0 == 0 && plan.patches[0].size == plan.size;
+}
+
 // Plans faces one after another, reusing its buffers: no allocation grows with the depth.
 class FacePlanner {
  public:

@@ -1,6 +1,6 @@
 #include "tess/small_patch.h"
 
-#include "tess/whole_patch_emitter.h"
+#include "util/vec3.h"
 
 namespace fdtess {
 namespace {

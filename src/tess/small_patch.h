@@ -18,8 +18,7 @@ inline constexpr int kMaxSampledPatchSize = 2;
 
 // Whether `plan` is one patch over the whole face small enough to sample.
 inline bool samples_whole_patch(const FacePlan& plan) {
-  return plan.size <= kMaxSampledPatchSize && plan.points.empty() && plan.patches.size() == 1 &&
-         plan.patches[0].i0 == 0 && plan.patches[0].j0 == 0 && plan.patches[0].size == plan.size;
+  return plan.size <= kMaxSampledPatchSize && is_whole_patch(plan);
 }
 
 // Replaces the whole-face patch of a plan that samples_whole_patch() takes by its lattice

@@ -16,12 +16,6 @@
 
 namespace fdtess {
 
-// Whether a plan is one patch over the whole lattice, with no mask points.
-inline bool is_whole_patch(const FacePlan& plan) {
-  return plan.points.empty() && plan.patches.size() == 1 && plan.patches[0].i0 == 0 &&
-         plan.patches[0].j0 == 0 && plan.patches[0].size == plan.size;
-}
-
 // to = from, member by member: 32-byte moves of the aligned lanes. The plain assignment
 // compiles to `rep movsq`, whose start-up cost, once per row, was half of run_rows' own time
 // (perf annotate).
