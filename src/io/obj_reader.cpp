@@ -23,6 +23,7 @@
 #include <set>
 #include <span>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -574,15 +575,16 @@ const char* ObjParser::read_plain_line(const char* line, std::size_t number) {
     return line[0] == keyword[0] && (keyword.size() == 1 || line[1] == keyword[1]) &&
            is_space(line[keyword.size()]);
   };
-  line_ = number;
-  if (keyword_is("v")) {
-    const char* p = line + 1;
-    Vec3d position{};
-    if (soup_.positions.size() >= kMaxElements) return nullptr;
-    if (!read_plain_numbers(p, position, 3)) return nullptr;
-    soup_.positions.push_back(position);
+  // An element (v, vt) of `required` numbers or more, the first ones kept, after `keyword`.
+  const auto element = [line](auto& elements, std::size_t keyword, std::size_t required) -> const char* {
+    const char* p = line + keyword;
+    typename std::remove_reference_t<decltype(elements)>::value_type value{};  // vt's v defaults to 0
+    if (elements.size() >= kMaxElements || !read_plain_numbers(p, value, required)) return nullptr;
+    elements.push_back(value);
     return p;
-  }
+  };
+  line_ = number;
+  if (keyword_is("v")) return element(soup_.positions, 1, 3);
   if (keyword_is("f")) {
     const char* p = line + 1;
     corners_.clear();
@@ -591,14 +593,7 @@ const char* ObjParser::read_plain_line(const char* line, std::size_t number) {
     add_face();
     return p;
   }
-  if (keyword_is("vt")) {
-    const char* p = line + 2;
-    Vec2d uv{};  // v defaults to 0
-    if (soup_.uvs.size() >= kMaxElements) return nullptr;
-    if (!read_plain_numbers(p, uv, 1)) return nullptr;
-    soup_.uvs.push_back(uv);
-    return p;
-  }
+  if (keyword_is("vt")) return element(soup_.uvs, 2, 1);
   if (keyword_is("vn")) {
     const char* p = line + 2;
     if (!read_plain_numbers(p, {}, 3)) return nullptr;

@@ -50,7 +50,7 @@ CubicCoefficients<T> bspline_coefficients(const Vec3<T>* p) {
 
 // The uniform cubic B-spline basis at t in [0, 1] and its derivative: C(t) = sum_b value[b] p[b]
 // and C'(t) = sum_b slope[b] p[b], for a segment evaluated at one point rather than stepped.
-inline void bspline_basis(double t, double value[4], double slope[4]) {
+constexpr void bspline_basis(double t, double value[4], double slope[4]) {
   const double s = 1 - t;
   value[0] = s * s * s / 6;
   value[1] = (3 * t * t * t - 6 * t * t + 4) / 6;

@@ -1,5 +1,6 @@
 #include "tess/small_patch.h"
 
+#include "tess/forward_difference.h"
 #include "util/vec3.h"
 
 namespace fdtess {
@@ -7,9 +8,9 @@ namespace {
 
 constexpr int kMaxPoints = kMaxSampledPatchSize + 1;  // lattice points per side
 
-// The uniform cubic B-spline basis and its derivative (bspline_basis, forward_difference.h) at
-// t = k / size, k = 0 .. size, as constants, so that the terms of zero weight (a third of them)
-// are left out when the loops below are unrolled.
+// The uniform cubic B-spline basis and its derivative (bspline_basis) at t = k / size,
+// k = 0 .. size, as constants, so that the terms of zero weight (a third of them) are left out
+// when the loops below are unrolled.
 struct LatticeBasis {
   double value[kMaxPoints][4];
   double slope[kMaxPoints][4];
@@ -17,17 +18,7 @@ struct LatticeBasis {
 
 constexpr LatticeBasis lattice_basis(int size) {
   LatticeBasis b{};
-  for (int k = 0; k <= size; ++k) {
-    const double t = double(k) / size, s = 1 - t;
-    b.value[k][0] = s * s * s / 6;
-    b.value[k][1] = (3 * t * t * t - 6 * t * t + 4) / 6;
-    b.value[k][2] = (-3 * t * t * t + 3 * t * t + 3 * t + 1) / 6;
-    b.value[k][3] = t * t * t / 6;
-    b.slope[k][0] = -s * s / 2;
-    b.slope[k][1] = (3 * t * t - 4 * t) / 2;
-    b.slope[k][2] = (-3 * t * t + 2 * t + 1) / 2;
-    b.slope[k][3] = t * t / 2;
-  }
+  for (int k = 0; k <= size; ++k) bspline_basis(double(k) / size, b.value[k], b.slope[k]);
   return b;
 }
 
@@ -109,11 +100,10 @@ void sample_lattice(const Vec3r* grid, int size, Vec3r* positions, Vec3r* normal
 }  // namespace
 
 void sample_whole_patch(FacePlan& plan) {
-  const ControlGrid grid = plan.patches[0].grid;
   const int n = plan.size + 1;
   Vec3r positions[kMaxPoints * kMaxPoints], normals[kMaxPoints * kMaxPoints];
   Vec3r along[kMaxPoints * kMaxPoints], across[kMaxPoints * kMaxPoints];
-  sample_lattice(grid.data(), plan.size, positions, normals, along, across);
+  sample_lattice(plan.patches[0].grid.data(), plan.size, positions, normals, along, across);
   plan.patches.clear();
   plan.points.clear();
   for (int k = 0; k < n * n; ++k)
