@@ -37,9 +37,18 @@ std::uint64_t rank(ElementBits b, bool interior, int size, int i, int j) {
   return base + has(corner_bit(3)) + (ui < n ? ui - 1 : m * has(edge_bit(2)));
 }
 
+// Set bits of each 4-bit value. std::popcount is a call into libgcc on the x86-64 baseline
+// (no POPCNT instruction), and the numbering counts the elements of every face.
+constexpr std::uint8_t kBitsSet[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+static_assert([] {
+  for (unsigned v = 0; v < 16; ++v)
+    if (kBitsSet[v] != std::popcount(v)) return false;
+  return true;
+}());
+
 std::uint64_t element_samples(ElementBits b, int size) {
   const std::uint64_t m = static_cast<std::uint64_t>(size) - 1;
-  return std::popcount(static_cast<unsigned>(b & 0x0F)) + m * std::popcount(static_cast<unsigned>(b >> 4));
+  return kBitsSet[b & 0x0F] + m * kBitsSet[b >> 4];
 }
 
 }  // namespace
