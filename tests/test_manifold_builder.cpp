@@ -4,7 +4,9 @@
 
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <map>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -143,6 +145,91 @@ TEST(ManifoldBuilder, GivesCgalsMeshForRandomHalvesOfEveryMesh) {
     }
   }
   EXPECT_GE(compared, 60u);
+}
+
+// The control mesh is built straight from the soup, and the soup is analysed only when the
+// builder refuses it (control_mesh.h). That is sound only if the builder refuses exactly the
+// soups in which the analysis finds something to report or repair. Small meshes, open, closed and
+// one-sided, are cut, flipped, doubled, glued at a vertex and given stray and degenerate faces at
+// random; every outcome must be seen, and the two must agree on each.
+struct SoupBase {
+  std::uint32_t vertices;
+  std::vector<std::vector<std::uint32_t>> faces;
+};
+
+std::vector<SoupBase> small_meshes() {
+  SoupBase cube{8, {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {2, 3, 7, 6}, {0, 4, 7, 3}, {1, 2, 6, 5}}};
+  SoupBase octahedron{6, {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}}};
+  SoupBase grid{16, {}};
+  for (std::uint32_t j = 0; j < 3; ++j)
+    for (std::uint32_t i = 0; i < 3; ++i)
+      grid.faces.push_back({4 * j + i, 4 * j + i + 1, 4 * j + i + 5, 4 * j + i + 4});
+  SoupBase moebius{10, {}};  // top edge 0..4, bottom 5..9, the last quad twisted
+  for (std::uint32_t i = 0; i < 4; ++i) moebius.faces.push_back({i, i + 1, i + 6, i + 5});
+  moebius.faces.push_back({4, 5, 0, 9});
+  return {cube, octahedron, grid, moebius};
+}
+
+PolygonSoup mutated(const SoupBase& base, std::mt19937& random) {
+  auto chance = [&](double p) { return std::uniform_real_distribution<double>(0, 1)(random) < p; };
+  auto pick = [&](std::size_t n) { return static_cast<std::uint32_t>(random() % n); };
+  std::vector<std::vector<std::uint32_t>> faces;
+  std::uint32_t vertices = base.vertices;
+  for (auto face : base.faces) {
+    if (chance(0.1)) continue;
+    if (chance(0.1)) std::reverse(face.begin(), face.end());
+    if (chance(0.2)) std::rotate(face.begin(), face.begin() + 1, face.end());
+    faces.push_back(face);
+  }
+  if (chance(0.15)) {  // a second copy sharing vertex 0 with the first
+    for (auto face : base.faces) {
+      for (std::uint32_t& v : face) v = v == 0 ? 0 : v + base.vertices;
+      faces.push_back(face);
+    }
+    vertices += base.vertices;
+  }
+  if (!faces.empty() && chance(0.15)) {  // a face again, from any corner
+    auto face = faces[pick(faces.size())];
+    std::rotate(face.begin(), face.begin() + pick(face.size()), face.end());
+    faces.push_back(face);
+  }
+  if (chance(0.1)) faces.push_back({pick(vertices), pick(vertices), pick(vertices)});  // stray
+  if (chance(0.05)) faces.push_back({pick(vertices), pick(vertices)});
+  std::shuffle(faces.begin(), faces.end(), random);
+  PolygonSoup soup;
+  soup.source = "random.obj";
+  for (std::uint32_t v = 0; v < vertices; ++v) soup.positions.push_back({double(v), double(v % 3), 0});
+  for (const auto& face : faces) {
+    soup.face_vertices.insert(soup.face_vertices.end(), face.begin(), face.end());
+    soup.face_offsets.push_back(static_cast<std::uint32_t>(soup.face_vertices.size()));
+  }
+  return soup;
+}
+
+TEST(ManifoldBuilder, RefusesExactlyTheSoupsTheAnalysisReportsOrRepairs) {
+  std::map<std::string, int> seen;
+  std::mt19937 random(2026);
+  for (int trial = 0; trial < 4000; ++trial) {
+    const std::vector<SoupBase> bases = small_meshes();
+    const PolygonSoup soup = mutated(bases[trial % bases.size()], random);
+    if (soup.faces() == 0) continue;
+    const SoupTopology t = analyse_soup_topology(soup);
+    const bool clean = t.manifold() && t.duplicate_faces.empty() && t.misoriented_faces == 0;
+    SurfaceMesh mesh;
+    for (const Point3& p : points(soup.positions.size())) mesh.add_vertex(p);
+    const bool built = try_add_manifold_faces(mesh, {soup.face_offsets, soup.face_vertices});
+    EXPECT_EQ(built, clean) << "trial " << trial;
+    ++seen[built ? "built" : "refused"];
+    if (!t.degenerate_faces.empty()) ++seen["degenerate"];
+    if (!t.duplicate_faces.empty()) ++seen["duplicate"];
+    if (t.misoriented_faces > 0) ++seen["misoriented"];
+    if (!t.non_manifold_edges.empty()) ++seen["non-manifold edge"];
+    if (!t.non_manifold_vertices.empty()) ++seen["non-manifold vertex"];
+    if (!t.non_orientable_faces.empty()) ++seen["one-sided"];
+  }
+  for (const char* outcome : {"built", "refused", "degenerate", "duplicate", "misoriented",
+                              "non-manifold edge", "non-manifold vertex", "one-sided"})
+    EXPECT_GE(seen[outcome], 50) << outcome;
 }
 
 // The quad mesh of one global Catmull-Clark step: the child faces of each control face in

@@ -8,8 +8,9 @@
 // and its duplicate-face test compares positions; here indices must stay stable and distinct
 // vertices stay distinct. CGAL orients the soup (orient_polygon_soup); the mesh is built by
 // manifold_builder.h, which gives the very mesh CGAL's polygon_soup_to_polygon_mesh gives, in a
-// fraction of the time. In the sanitizer and fuzzing builds, is_polygon_soup_a_polygon_mesh
-// cross-checks our analysis and polygon_soup_to_polygon_mesh our build (CMakeLists.txt).
+// fraction of the time, and which is tried first: the analysis runs only on a soup it refuses.
+// In the sanitizer and fuzzing builds, is_polygon_soup_a_polygon_mesh and the analysis
+// cross-check every soup built and polygon_soup_to_polygon_mesh our build (CMakeLists.txt).
 #include "mesh/control_mesh.h"
 
 #include <boost/range/iterator_range.hpp>
@@ -653,24 +654,46 @@ std::vector<FaceView> face_views(const PolygonSoup& soup) {
 }
 #endif
 
-// The mesh from the soup's corner lists, which the analysis found to be an oriented manifold
-// mesh. The sanitizer and fuzzing builds also have CGAL check the soup and build the mesh its own
-// way, and require the same mesh.
-void build_mesh(const PolygonSoup& soup, SurfaceMesh& mesh) {
+// Adds the soup's vertices and faces to `mesh`; returns false, leaving `mesh` unspecified, when
+// the faces are not an oriented manifold mesh. The sanitizer and fuzzing builds also have CGAL
+// check a soup that was built and build the mesh its own way, and require the same mesh.
+bool try_build_mesh(const PolygonSoup& soup, SurfaceMesh& mesh) {
   mesh.reserve(static_cast<SurfaceMesh::size_type>(soup.positions.size()), 0, 0);
   for (const Vec3d& x : soup.positions) mesh.add_vertex(Point3(x[0], x[1], x[2]));
+  if (!try_add_manifold_faces(mesh, {soup.face_offsets, soup.face_vertices})) return false;
 #if FDTESS_CGAL_CROSS_CHECK
   const std::vector<FaceView> faces = face_views(soup);
   if (!PMP::is_polygon_soup_a_polygon_mesh(faces))
-    throw std::logic_error("soup passed the analysis but CGAL rejects it as a polygon mesh");
-#endif
-  add_manifold_faces(mesh, {soup.face_offsets, soup.face_vertices});
-#if FDTESS_CGAL_CROSS_CHECK
+    throw std::logic_error("the builder took a soup that CGAL rejects as a polygon mesh");
   SurfaceMesh by_cgal;
   PMP::polygon_soup_to_polygon_mesh(points_of(soup), faces, by_cgal);
   if (!same_connectivity(mesh, by_cgal))
     throw std::logic_error("the control mesh differs from CGAL's build of the same soup");
 #endif
+  return true;
+}
+
+// The control mesh of a soup that needs neither a message nor a repair, built without the
+// analysis, which is two fifths of the work of loading a large mesh. The builder refuses all
+// that the analysis reports or repairs (indices past the positions, degenerate, duplicate and
+// misoriented faces, non-manifold edges and vertices, one-sided surfaces), so what it takes is
+// built exactly as the analysed path would build it; what it refuses goes that path. The
+// sanitizer and fuzzing builds run the analysis anyway and require it to find nothing.
+bool build_clean_soup(PolygonSoup& soup, ControlMesh& cm) {
+  const bool well_formed = !soup.face_offsets.empty() && soup.face_offsets.front() == 0 &&
+                           soup.face_offsets.back() == soup.face_vertices.size();
+  if (!well_formed || soup.faces() == 0 || !try_build_mesh(soup, cm.mesh)) {
+    cm.mesh = SurfaceMesh();
+    return false;
+  }
+#if FDTESS_CGAL_CROSS_CHECK
+  const Analysis a = analyse(soup);
+  if (problem_count(a.topology) > 0 || !a.topology.duplicate_faces.empty() ||
+      a.topology.misoriented_faces > 0)
+    throw std::logic_error("the builder took a soup the analysis reports or repairs");
+#endif
+  cm.soup = std::move(soup);
+  return true;
 }
 
 }  // namespace
@@ -687,10 +710,11 @@ std::vector<std::string> describe_soup_problems(const PolygonSoup& soup,
 }
 
 ControlMesh build_control_mesh(PolygonSoup soup, const ControlMeshOptions& options) {
+  ControlMesh cm;
+  if (build_clean_soup(soup, cm)) return cm;
   Analysis a = analyse(soup);
   throw_first_problem(soup, a.topology);
   if (soup.faces() == 0) throw InputError(file_of(soup), "", "no faces: nothing to subdivide");
-  ControlMesh cm;
   if (!a.topology.duplicate_faces.empty()) {
     const std::uint32_t f = a.topology.duplicate_faces[0];
     if (!options.repair)
@@ -710,7 +734,8 @@ ControlMesh build_control_mesh(PolygonSoup soup, const ControlMeshOptions& optio
     Polygons polygons = polygons_of(soup);
     orient(soup, points_of(soup), polygons, a, cm);  // and the soup's corners with them
   }
-  build_mesh(soup, cm.mesh);
+  if (!try_build_mesh(soup, cm.mesh))
+    throw std::logic_error("the builder refuses a soup the analysis passed");
   cm.soup = std::move(soup);
   return cm;
 }

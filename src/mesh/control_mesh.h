@@ -2,10 +2,12 @@
 // The control mesh: a CGAL Surface_mesh built from a polygon soup, read-only afterwards.
 // It is the only O(input) structure of a run (DESIGN.md, memory budget).
 //
-// Building is two steps. analyse_soup_topology() checks the soup itself (edge-face incidence
-// and vertex links, by index only) and never throws for a topology problem, so that
-// `fdtess info` can describe a mesh it cannot build. build_control_mesh() runs that analysis,
-// throws for the first problem, makes the repairs that keep the surface, and builds the mesh.
+// analyse_soup_topology() checks the soup itself (edge-face incidence and vertex links, by index
+// only) and never throws for a topology problem, so that `fdtess info` can describe a mesh it
+// cannot build. build_control_mesh() first builds the mesh straight from the soup, which
+// succeeds exactly when the analysis would find nothing to report or repair; only a soup the
+// builder refuses is analysed, and then build_control_mesh() throws for the first problem or
+// makes the repairs that keep the surface and builds the repaired soup.
 //
 // Repairs, and why only these:
 // - Faces that repeat an earlier face's corner cycle exactly (same vertices, same orientation,

@@ -22,7 +22,7 @@ namespace {
 
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 [[noreturn]] void reject(const std::string& what) {
-  throw std::logic_error("not an oriented manifold mesh: " + what);
+  throw NotAnOrientedManifold("not an oriented manifold mesh: " + what);
 }
 
 std::span<const std::uint32_t> corners_of(FaceCorners faces, std::size_t f) {
@@ -170,6 +170,15 @@ void add_manifold_faces(SurfaceMesh& mesh, FaceCorners faces) {
   write_faces(mesh, faces, corner_halfedge);
   link_border(mesh);
   check_fans(mesh);
+}
+
+bool try_add_manifold_faces(SurfaceMesh& mesh, FaceCorners faces) {
+  try {
+    add_manifold_faces(mesh, faces);
+    return true;
+  } catch (const NotAnOrientedManifold&) {
+    return false;
+  }
 }
 
 bool same_connectivity(const SurfaceMesh& a, const SurfaceMesh& b) {

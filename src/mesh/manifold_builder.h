@@ -1,7 +1,8 @@
 #pragma once
-// Builds a Surface_mesh's connectivity from faces known to form an oriented manifold polygon
-// mesh: the control mesh after the soup's analysis, and the quad mesh after one global
-// Catmull-Clark step.
+// Builds a Surface_mesh's connectivity from the faces of an oriented manifold polygon mesh, and
+// refuses faces that are not one: the control mesh (tried straight from the soup, which the
+// analysis explains only when the builder refuses it: control_mesh.h), and the quad mesh after
+// one global Catmull-Clark step.
 //
 // The result is, halfedge for halfedge, the mesh CGAL builds by adding the same faces one by
 // one in order (Euler::add_face, as in polygon_soup_to_polygon_mesh): edges are numbered in the
@@ -13,6 +14,7 @@
 // to be manifold, which is most of the time of building a large control mesh.
 #include <cstdint>
 #include <span>
+#include <stdexcept>
 
 #include "mesh/control_mesh.h"
 
@@ -30,6 +32,18 @@ struct FaceCorners {
 // index out of range, an edge walked twice the same way or used by more than two faces, a
 // vertex whose faces do not form one fan.
 void add_manifold_faces(SurfaceMesh& mesh, FaceCorners faces);
+
+// What add_manifold_faces throws for faces that are not an oriented manifold mesh (any other
+// std::logic_error it throws is a misuse: a mesh with faces already, offsets that do not span
+// the corners).
+class NotAnOrientedManifold : public std::logic_error {
+ public:
+  using std::logic_error::logic_error;
+};
+
+// add_manifold_faces for faces not known to be an oriented manifold mesh: returns false, leaving
+// `mesh` unspecified, where add_manifold_faces refuses them.
+bool try_add_manifold_faces(SurfaceMesh& mesh, FaceCorners faces);
 
 // Whether two meshes have the same vertices, edges and faces, linked the same way: the test
 // that holds add_manifold_faces against CGAL's add_face.
