@@ -14,7 +14,7 @@ option(FDTESS_BUILD_TESTS "Build the test suite (needs GoogleTest and OpenSubdiv
 option(FDTESS_BUILD_BENCH "Build the benchmarks in bench/" OFF)
 option(FDTESS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FDTESS_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
-option(FDTESS_CGAL_CROSS_CHECK "Check every soup the analysis accepts with CGAL's own polygon-mesh test" OFF)
+option(FDTESS_CGAL_CROSS_CHECK "Check every soup built against CGAL's polygon-mesh test and build, and against the analysis" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(FDTESS_SANITIZE)
