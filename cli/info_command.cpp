@@ -167,11 +167,12 @@ std::optional<InputFormat> forced_format(const std::string& name) {
 // The output counts exactly as `tessellate` writes them (with its default options) when the
 // topology's formula does not know them: a UV seam's samples are written once per side and a
 // hole's faces not at all.
-void count_as_written(const ControlMesh& mesh, TopologyReport& report) {
+// Takes the mesh's connectivity (ControlMeshUse::kTake): it is the last use of the mesh.
+void count_as_written(ControlMesh& mesh, TopologyReport& report) {
   TessellationOptions o;
   o.depth = report.output->depth;
   o.boundary = report.boundary;
-  const Tessellator tessellator(mesh, o);
+  const Tessellator tessellator(mesh, o, ControlMeshUse::kTake);
   const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size());
   report.output->vertices = numbering.vertex_count();
   report.output->triangles = numbering.triangle_count();
@@ -192,7 +193,7 @@ int run_info(const InfoOptions& options) {
   const SoupTopology analysis = analyse_soup_topology(soup);
   TopologyReport report;
   if (analysis.manifold()) {
-    const ControlMesh mesh = build_control_mesh(std::move(soup));
+    ControlMesh mesh = build_control_mesh(std::move(soup));
     report = report_topology(mesh, topology_options);
     if (uv.present)
       uv.seam_edges = build_uv_mesh(mesh, UvMode::kBoundaries, report.boundary, false).seam_edges;
