@@ -24,7 +24,7 @@ PolygonSoup make_soup(std::vector<Vec3d> positions, const Faces& faces) {
   for (const auto& face : faces) {
     soup.face_vertices.insert(soup.face_vertices.end(), face.begin(), face.end());
     soup.face_offsets.push_back(static_cast<std::uint32_t>(soup.face_vertices.size()));
-    soup.face_origin.push_back("line " + std::to_string(soup.face_origin.size() + 1));
+    soup.face_origin.add_line(soup.face_origin.size() + 1);
   }
   return soup;
 }

@@ -140,7 +140,7 @@ TEST(GltfReader, BoxGlbWeldsTo8VerticesAnd12Triangles) {
   EXPECT_EQ(soup.positions.size(), 8u);  // 24 in the file, split at the normal seams
   ASSERT_EQ(soup.faces(), 12u);
   for (std::size_t f = 0; f < soup.faces(); ++f) EXPECT_EQ(soup.face_size(f), 3u);
-  EXPECT_EQ(soup.face_origin, std::vector<std::string>(12, "mesh 0 primitive 0"));
+  EXPECT_EQ(soup.face_origin.texts(), std::vector<std::string>(12, "mesh 0 primitive 0"));
   for (const fdtess::Vec3d& p : soup.positions) {
     for (double c : p) EXPECT_EQ(std::abs(c), 0.5);  // mesh-local: the node matrix is not applied
   }
@@ -241,7 +241,7 @@ TEST(GltfReader, AllPrimitivesOfAllMeshesGoIntoOneSoupWeldedByPosition) {
   ASSERT_EQ(soup.faces(), 3u);
   EXPECT_EQ(face(soup, 1), (std::vector<std::uint32_t>{0, 2, 3}));
   EXPECT_EQ(face(soup, 2), (std::vector<std::uint32_t>{1, 4, 2}));
-  EXPECT_EQ(soup.face_origin,
+  EXPECT_EQ(soup.face_origin.texts(),
             (std::vector<std::string>{"mesh 0 primitive 0", "mesh 0 primitive 1", "mesh 1 primitive 0"}));
 }
 

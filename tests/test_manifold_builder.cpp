@@ -128,7 +128,7 @@ TEST(ManifoldBuilder, GivesCgalsMeshForRandomHalvesOfEveryMesh) {
         half.face_vertices.insert(half.face_vertices.end(), whole.face_vertices.begin() + whole.face_offsets[f],
                                   whole.face_vertices.begin() + whole.face_offsets[f + 1]);
         half.face_offsets.push_back(static_cast<std::uint32_t>(half.face_vertices.size()));
-        half.face_origin.push_back(whole.face_origin[f]);
+        half.face_origin.add_copy(whole.face_origin, f);
       }
       if (half.faces() == 0) continue;
       ControlMesh cm;

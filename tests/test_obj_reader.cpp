@@ -81,7 +81,7 @@ TEST(ObjReader, ReadsPositionsAndFacesOfAnySizeAsZeroBasedIndices) {
   ASSERT_EQ(soup.faces(), 2u);
   EXPECT_EQ(face(soup, 0), (std::vector<std::uint32_t>{0, 1, 2}));
   EXPECT_EQ(face(soup, 1), (std::vector<std::uint32_t>{0, 2, 3, 4, 1}));
-  EXPECT_EQ(soup.face_origin, (std::vector<std::string>{"line 6", "line 7"}));
+  EXPECT_EQ(soup.face_origin.texts(), (std::vector<std::string>{"line 6", "line 7"}));
   EXPECT_EQ(soup.source, "test.obj");
   EXPECT_TRUE(soup.uvs.empty());
   EXPECT_TRUE(soup.corner_uv.empty());
@@ -175,7 +175,7 @@ TEST(ObjReader, JoinsALineEndingInABackslashWithTheNext) {
   const PolygonSoup soup = obj(kSquare + "f 1 2 \\\n 3\\\n4\n# not continued \\\nf 1 2 3\n");
   ASSERT_EQ(soup.faces(), 2u);
   EXPECT_EQ(face(soup, 0), (std::vector<std::uint32_t>{0, 1, 2, 3}));
-  EXPECT_EQ(soup.face_origin, (std::vector<std::string>{"line 5", "line 9"}));
+  EXPECT_EQ(soup.face_origin.texts(), (std::vector<std::string>{"line 5", "line 9"}));
 }
 
 TEST(ObjReader, ReadsEveryDecimalNumberFormStrtodReads) {
@@ -311,7 +311,7 @@ TEST(ObjPlainLines, ACarriageReturnEndsTheLineEvenBetweenCorners) {
   EXPECT_CONTAINS(obj_error(kSquare + "f 1 2\r3 4\n"),
                   "test.obj:line 5: a face needs at least 3 corners, this one has 2");
   const PolygonSoup soup = obj(kSquare + "f 1 2 3\rf 1 3 4\r\n");
-  EXPECT_EQ(soup.face_origin, (std::vector<std::string>{"line 5", "line 6"}));
+  EXPECT_EQ(soup.face_origin.texts(), (std::vector<std::string>{"line 5", "line 6"}));
 }
 
 TEST(ObjPlainLines, FaceLabelsCountEveryLineAcrossEachNewDigit) {
@@ -323,7 +323,7 @@ TEST(ObjPlainLines, FaceLabelsCountEveryLineAcrossEachNewDigit) {
     text += line % 7 == 0 ? "# not a face\n" : "f 1 2 3\n";
     if (line % 7 != 0) labels.push_back("line " + std::to_string(line));
   }
-  EXPECT_EQ(obj(text).face_origin, labels);
+  EXPECT_EQ(obj(text).face_origin.texts(), labels);
 }
 
 TEST(ObjPlainLines, LinesAndLineEndsAcrossTheReadChunkAreReadWhole) {
@@ -335,8 +335,8 @@ TEST(ObjPlainLines, LinesAndLineEndsAcrossTheReadChunkAreReadWhole) {
   for (int i = 0; i < 3000; ++i) crlf += "f 1 2 3 4\r\n";
   const PolygonSoup faces = obj(crlf);
   ASSERT_EQ(faces.faces(), 3000u);
-  EXPECT_EQ(faces.face_origin.front(), "line 6");
-  EXPECT_EQ(faces.face_origin.back(), "line 3005");
+  EXPECT_EQ(faces.face_origin[0], "line 6");
+  EXPECT_EQ(faces.face_origin[faces.face_origin.size() - 1], "line 3005");
   // A vertex line that the first chunk ends in the middle of.
   std::string split = kSquare;
   split += "# " + std::string(kChunk - split.size() - 3 - 5, 'x') + "\n";
@@ -344,7 +344,7 @@ TEST(ObjPlainLines, LinesAndLineEndsAcrossTheReadChunkAreReadWhole) {
   ASSERT_EQ(split.substr(kChunk - 5, 5), "v 0.2");
   const PolygonSoup vertex = obj(split);
   EXPECT_EQ(vertex.positions[4], (fdtess::Vec3d{0.25, 0.5, 0.75}));
-  EXPECT_EQ(vertex.face_origin, (std::vector<std::string>{"line 7"}));
+  EXPECT_EQ(vertex.face_origin.texts(), (std::vector<std::string>{"line 7"}));
 }
 
 // --- OpenSubdiv tags ----------------------------------------------------------------------

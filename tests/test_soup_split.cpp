@@ -29,7 +29,7 @@ PolygonSoup four_faces() {
     soup.face_vertices.insert(soup.face_vertices.end(), f.begin(), f.end());
     soup.corner_uv.insert(soup.corner_uv.end(), f.begin(), f.end());
     soup.face_offsets.push_back(static_cast<std::uint32_t>(soup.face_vertices.size()));
-    soup.face_origin.push_back("line " + std::to_string(10 + soup.face_origin.size()));
+    soup.face_origin.add_line(10 + soup.face_origin.size());
   }
   soup.materials = {{"B", {}, {}, {}}, {"A", {}, {}, {}}};
   soup.face_material = {1, 0, kNoMaterial, 1};
@@ -66,13 +66,13 @@ TEST(SoupSplit, PartsInOrderOfFirstFaceWithRenumberedVerticesAndUvs) {
   EXPECT_EQ(a.face_offsets, (std::vector<std::uint32_t>{0, 4, 8}));
   EXPECT_EQ(uv_origins(a), origins(a));
   EXPECT_EQ(a.corner_uv, a.face_vertices);
-  EXPECT_EQ(a.face_origin, (std::vector<std::string>{"line 10", "line 13"}));
+  EXPECT_EQ(a.face_origin.texts(), (std::vector<std::string>{"line 10", "line 13"}));
 
   const PolygonSoup& b = parts[1];
   EXPECT_EQ(b.face_material, (std::vector<std::uint32_t>{0}));
   EXPECT_EQ(origins(b), (std::vector<int>{1, 4, 5, 2}));
   EXPECT_EQ(b.face_vertices, (std::vector<std::uint32_t>{0, 1, 2, 3}));
-  EXPECT_EQ(b.face_origin, (std::vector<std::string>{"line 11"}));
+  EXPECT_EQ(b.face_origin.texts(), (std::vector<std::string>{"line 11"}));
 
   const PolygonSoup& none = parts[2];
   EXPECT_EQ(none.face_material, (std::vector<std::uint32_t>{kNoMaterial}));

@@ -156,7 +156,7 @@ PolygonSoup torus(int m, int n) {
     for (int j = 0; j < n; ++j) {
       for (auto v : {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)}) s.face_vertices.push_back(v);
       s.face_offsets.push_back(static_cast<std::uint32_t>(s.face_vertices.size()));
-      s.face_origin.push_back("face");
+      s.face_origin.add_place("face");
     }
   return s;
 }

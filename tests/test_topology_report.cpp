@@ -40,7 +40,7 @@ PolygonSoup combined(PolygonSoup a, const PolygonSoup& b) {
     for (std::uint32_t c = b.face_offsets[f]; c < b.face_offsets[f + 1]; ++c)
       a.face_vertices.push_back(base + b.face_vertices[c]);
     a.face_offsets.push_back(static_cast<std::uint32_t>(a.face_vertices.size()));
-    a.face_origin.push_back(b.face_origin[f]);
+    a.face_origin.add_copy(b.face_origin, f);
   }
   a.uvs.clear();
   a.corner_uv.clear();

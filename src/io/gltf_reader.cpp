@@ -624,7 +624,7 @@ void SoupBuilder::add(const PrimitiveData& d, const std::string& place) {
     if (soup_.face_vertices.size() + 3 > kMaxElements) throw InputError(file_, place, "too many faces");
     soup_.face_vertices.insert(soup_.face_vertices.end(), corner.begin(), corner.end());
     soup_.face_offsets.push_back(static_cast<std::uint32_t>(soup_.face_vertices.size()));
-    soup_.face_origin.push_back(place);
+    soup_.face_origin.add_place(place);
   }
   auto& first = has_uv ? with_uv_ : without_uv_;
   if (!first && !d.triangles.empty()) first = place;

@@ -45,47 +45,12 @@ constexpr std::int64_t kMaxElements = std::numeric_limits<std::uint32_t>::max();
 // The name used for the input in messages: InputError prints "<stdin>" for an empty name.
 std::string message_name(const std::string& source) { return source == "-" ? "" : source; }
 
-// "line 12", the place every message and face label names; made in place, since it runs for
-// every face of a large file.
+// "line 12", the place every message names (faces keep only the number: FaceOrigins).
 std::string line_label(std::size_t line) {
   char text[32] = "line ";
   const auto end = std::to_chars(text + 5, text + sizeof text, line).ptr;
   return std::string(text, static_cast<std::size_t>(end - text));
 }
-
-// The labels line_label makes, for the faces: a face's line usually follows the last face's, as
-// in a mesh of quads, and then the last label's digits are counted up in place instead of the
-// number being converted afresh.
-class LineLabels {
- public:
-  std::string_view operator()(std::size_t line) {
-    if (line != line_ + 1 || !count_up()) {
-      const char* end = std::to_chars(text_ + kPrefix, text_ + sizeof text_, line).ptr;
-      size_ = static_cast<std::size_t>(end - text_);
-    }
-    line_ = line;
-    return {text_, size_};
-  }
-
- private:
-  static constexpr std::size_t kPrefix = 5;  // "line "
-
-  // Adds one to the digits; false when they are all nines, and the number grows a digit.
-  bool count_up() {
-    for (std::size_t i = size_; i > kPrefix; --i) {
-      if (text_[i - 1] != '9') {
-        ++text_[i - 1];
-        return true;
-      }
-      text_[i - 1] = '0';
-    }
-    return false;
-  }
-
-  char text_[32] = "line ";
-  std::size_t size_ = kPrefix;
-  std::size_t line_ = 0;  // of the label in text_
-};
 
 // Splits a stream into physical lines ending at "\n", "\r\n" or a lone "\r", holding at most
 // one line and one chunk in memory. A line can also be read in place (peek, then
@@ -294,7 +259,6 @@ class ObjParser {
   std::size_t normals_ = 0;
   std::vector<PendingRef> pending_;
   std::vector<std::uint32_t> corners_, corner_uvs_;  // the face being read
-  LineLabels face_labels_;
   std::optional<std::pair<bool, std::size_t>> uv_faces_;  // (faces have vt, line of the first)
   std::set<std::string, std::less<>> warned_tags_;
   // Materials: mtllib files are read when named; usemtl names are collected as they come
@@ -653,7 +617,7 @@ void ObjParser::add_face() {
   soup_.face_vertices.insert(soup_.face_vertices.end(), corners_.begin(), corners_.end());
   soup_.face_offsets.push_back(static_cast<std::uint32_t>(soup_.face_vertices.size()));
   soup_.corner_uv.insert(soup_.corner_uv.end(), corner_uvs_.begin(), corner_uvs_.end());
-  soup_.face_origin.emplace_back(face_labels_(line_));
+  soup_.face_origin.add_line(line_);
   if (!usemtl_names_.empty()) soup_.face_material.push_back(usemtl_);
 }
 

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "io/face_origins.h"
+
 namespace fdtess {
 
 using Vec3d = std::array<double, 3>;
@@ -68,9 +70,9 @@ struct PolygonSoup {
   // defines, which is also a warning).
   std::vector<std::uint32_t> face_material;
 
-  // Where each face came from, for messages: a line number for OBJ, or "mesh M primitive P"
-  // for glTF. One entry per face.
-  std::vector<std::string> face_origin;
+  // Where each face came from, for messages: "line N" for OBJ, or "mesh M primitive P" for
+  // glTF. One entry per face.
+  FaceOrigins face_origin;
   // Things the reader accepted but did not use, one line each, for the CLI to print as
   // warnings (e.g. glTF POINTS primitives skipped, an OBJ tag fdtess does not implement).
   std::vector<std::string> warnings;

@@ -53,7 +53,7 @@ PolygonSoup extract(const PolygonSoup& soup, const std::vector<std::uint32_t>& f
       edges.insert(edge(soup.face_vertices[c], soup.face_vertices[next]));
     }
     part.face_offsets.push_back(static_cast<std::uint32_t>(part.face_vertices.size()));
-    if (f < soup.face_origin.size()) part.face_origin.push_back(soup.face_origin[f]);
+    if (soup.face_origin.has(f)) part.face_origin.add_copy(soup.face_origin, f);
   }
   part.face_material.assign(part.faces(), material);
   for (std::uint32_t v : vertices.kept()) part.positions.push_back(soup.positions[v]);

@@ -46,7 +46,7 @@ std::span<const std::uint32_t> corners_of(const PolygonSoup& soup, std::size_t f
 std::string file_of(const PolygonSoup& soup) { return soup.source == "-" ? "" : soup.source; }
 
 bool has_origin(const PolygonSoup& soup, std::size_t f) {
-  return f < soup.face_origin.size() && !soup.face_origin[f].empty();
+  return soup.face_origin.has(f);
 }
 
 // "line 12" where the reader recorded an origin, else "face 5".
@@ -556,7 +556,7 @@ void remove_duplicates(PolygonSoup& soup, const Analysis& a, ControlMesh& cm) {
   kept.face_vertices.clear();
   kept.corner_uv.clear();
   kept.face_offsets.assign(1, 0);
-  kept.face_origin.clear();
+  kept.face_origin = {};
   const bool uvs = !soup.corner_uv.empty();
   for (std::size_t f = 0; f < nf; ++f) {
     new_index[f] = static_cast<std::uint32_t>(kept.faces());
@@ -568,7 +568,7 @@ void remove_duplicates(PolygonSoup& soup, const Analysis& a, ControlMesh& cm) {
       kept.corner_uv.insert(kept.corner_uv.end(), soup.corner_uv.begin() + b,
                             soup.corner_uv.begin() + e);
     kept.face_offsets.push_back(static_cast<std::uint32_t>(kept.face_vertices.size()));
-    if (f < soup.face_origin.size()) kept.face_origin.push_back(soup.face_origin[f]);
+    if (soup.face_origin.has(f)) kept.face_origin.add_copy(soup.face_origin, f);
   }
   // A hole tag on a removed copy stays on the face it repeated.
   for (std::size_t i = 0; i < dups.size(); ++i) new_index[dups[i]] = new_index[a.duplicate_of[i]];

@@ -7,7 +7,7 @@ namespace {
 
 // The process before it reads anything: code, libraries, allocator arenas, stack.
 constexpr std::uint64_t kProcessBytes = std::uint64_t{8} << 20;
-// Per corner: the soup (an index and a share of the face's offset and origin text), the CGAL
+// Per corner: the soup (an index and a share of the face's offset and origin), the CGAL
 // Surface_mesh halfedge pair and its properties, the quad mesh's copy, and the writer's
 // lattice numbering. Fitted to the 200k-quad cube-sphere (about 200 bytes a corner measured).
 constexpr std::uint64_t kBytesPerCorner = 200;

@@ -153,7 +153,7 @@ void emit_sampled_rows(const PlacedPatch& patch, int row_begin, int row_end, boo
 
 // "line 12" (or "mesh 0 primitive 1") for face f of the control mesh, else "face f".
 std::string face_place(const PolygonSoup& soup, std::size_t f) {
-  if (f < soup.face_origin.size() && !soup.face_origin[f].empty()) return soup.face_origin[f];
+  if (soup.face_origin.has(f)) return soup.face_origin[f];
   return "face " + std::to_string(f);
 }
 
