@@ -40,7 +40,7 @@ void check_face(std::span<const std::uint32_t> c, std::size_t f, std::size_t ver
 // An edge found so far, filed under its smaller vertex: 8 bytes a corner at most, the builder's
 // largest scratch array.
 struct EdgeSlot {
-  std::uint32_t larger;  // the other vertex
+  std::uint32_t larger;  // the other vertex; 0, which is never the larger end, in a free slot
   std::uint32_t edge;    // the edge, and in kFromLarger whether its first face walks it from there
 };
 // Halfedge indices are 32-bit, so an edge number (half a halfedge's) leaves the top bit free.
@@ -61,8 +61,7 @@ std::uint32_t number_halfedges(FaceCorners faces, std::size_t vertices,
     for (std::size_t i = 0; i < c.size(); ++i) ++begin[std::min(c[i], c[(i + 1) % c.size()]) + 1];
   }
   std::partial_sum(begin.begin(), begin.end(), begin.begin());
-  std::vector<EdgeSlot> slots(begin[vertices]);
-  std::vector<std::uint32_t> filed(vertices, 0);
+  std::vector<EdgeSlot> slots(begin[vertices]);  // all free
   corner_halfedge.resize(faces.corners.size());
   std::uint32_t edges = 0;
   for (std::size_t f = 0; f < nf; ++f) {
@@ -70,16 +69,16 @@ std::uint32_t number_halfedges(FaceCorners faces, std::size_t vertices,
     for (std::size_t i = 0; i < c.size(); ++i) {
       const std::uint32_t a = c[i], b = c[(i + 1) % c.size()];
       const std::uint32_t lo = std::min(a, b), hi = std::max(a, b);
-      EdgeSlot* first = slots.data() + begin[lo];
-      EdgeSlot* last = first + filed[lo];
-      EdgeSlot* slot = std::find_if(first, last, [hi](const EdgeSlot& s) { return s.larger == hi; });
+      // The edge's slot, or the first free one. The group has a slot per corner edge filed
+      // there, and each fills at most one, so a free one is left for every edge not found.
+      EdgeSlot* slot = slots.data() + begin[lo];
+      while (slot->larger != hi && slot->larger != 0) ++slot;
       const std::uint32_t from_larger = a == hi ? kFromLarger : 0;
       std::uint32_t h;
-      if (slot == last) {
+      if (slot->larger == 0) {
         if (edges == kFromLarger) reject("more edges than 32-bit halfedge indices can number");
         h = 2 * edges;
         *slot = {hi, edges++ | from_larger};
-        ++filed[lo];
       } else {
         if ((slot->edge & kFromLarger) == from_larger)
           reject("edge " + std::to_string(a) + "-" + std::to_string(b) + " of face " + std::to_string(f) +
