@@ -174,13 +174,20 @@ void write_header_words(OutputFile& out, std::initializer_list<std::uint32_t> wo
 }  // namespace
 
 std::uint64_t predicted_glb_bytes(const Tessellator& tessellator) {
-  return glb_layout(LatticeNumbering(tessellator.welding_mesh(), tessellator.lattice_size()),
-                    tessellator.has_uvs())
-      .total;
+  return predicted_glb_bytes(LatticeNumbering(tessellator.welding_mesh(), tessellator.lattice_size()),
+                             tessellator.has_uvs());
+}
+
+std::uint64_t predicted_glb_bytes(const LatticeNumbering& whole, bool uvs) {
+  return glb_layout(whole, uvs).total;
 }
 
 WriteResult write_glb(const Tessellator& tessellator, const WriteOptions& options) {
-  const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size());
+  return write_glb(tessellator, LatticeNumbering(tessellator.welding_mesh(), tessellator.lattice_size()), options);
+}
+
+WriteResult write_glb(const Tessellator& tessellator, const LatticeNumbering& numbering,
+                      const WriteOptions& options) {
   GlbLayout l = glb_layout(numbering, tessellator.has_uvs());
   if (l.total > kMaxGlbBytes)
     throw UsageError(OutputFile::name_of(options.path) + ": the GLB would be " + std::to_string(l.total) +

@@ -25,6 +25,8 @@
 
 namespace fdtess {
 
+class LatticeNumbering;
+
 // NAME.bin, NAME-1.bin, ... beside a .gltf (NAME: its name without .gltf): the path to write
 // part `part` to and the URI that names it in the JSON.
 struct GltfBinName {
@@ -33,6 +35,13 @@ struct GltfBinName {
 GltfBinName gltf_bin_name(const std::string& gltf_path, std::size_t part);
 
 WriteResult write_glb(const Tessellator& tessellator, const WriteOptions& options);
+// The same with the tessellation's numbering, LatticeNumbering(tessellator.welding_mesh(),
+// tessellator.lattice_size()), made already (write_tessellation makes it once for the
+// prediction and the writer).
+WriteResult write_glb(const Tessellator& tessellator, const LatticeNumbering& whole,
+                      const WriteOptions& options);
+// predicted_glb_bytes (mesh_writer.h) from the tessellation's numbering.
+std::uint64_t predicted_glb_bytes(const LatticeNumbering& whole, bool uvs);
 WriteResult write_gltf(const Tessellator& tessellator, const WriteOptions& options);
 
 }  // namespace fdtess

@@ -92,11 +92,14 @@ std::uint64_t draco_bytes_bound(std::uint64_t vertices, std::uint64_t triangles,
   return kFraming + vertices * ((bits + 7) / 8) + triangles * 12;
 }
 
-std::uint64_t predicted_output_bytes(const Tessellator& tessellator, const WriteOptions& options) {
+namespace {
+
+// predicted_output_bytes from the tessellation's numbering.
+std::uint64_t output_bytes(const Tessellator& tessellator, const LatticeNumbering& numbering,
+                           const WriteOptions& options) {
   const bool gltf = options.format == OutputFormat::kGlb || options.format == OutputFormat::kGltf;
-  if (gltf && !options.draco) return predicted_glb_bytes(tessellator);
-  const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size());
   const bool uvs = tessellator.has_uvs();
+  if (gltf && !options.draco) return predicted_glb_bytes(numbering, uvs);
   if (gltf)
     return draco_bytes_bound(numbering.vertex_count(), numbering.triangle_count(), *options.draco, uvs);
   const std::uint64_t quads = numbering.triangle_count() / 2;
@@ -105,8 +108,18 @@ std::uint64_t predicted_output_bytes(const Tessellator& tessellator, const Write
              : ply_bytes(numbering.vertex_count(), quads, options.triangles, uvs);
 }
 
+}  // namespace
+
+std::uint64_t predicted_output_bytes(const Tessellator& tessellator, const WriteOptions& options) {
+  return output_bytes(tessellator, LatticeNumbering(tessellator.welding_mesh(), tessellator.lattice_size()),
+                      options);
+}
+
 WriteResult write_tessellation(const Tessellator& tessellator, const WriteOptions& options) {
-  const std::uint64_t predicted = predicted_output_bytes(tessellator, options);
+  // One numbering for the prediction and the writer: at 200k faces it takes a tenth of the
+  // work before the first sample. The .gltf and Draco writers number parts of their own.
+  const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size());
+  const std::uint64_t predicted = output_bytes(tessellator, numbering, options);
   if (predicted > options.max_output_bytes)
     throw UsageError(OutputFile::name_of(options.path) + ": the output would be " + std::to_string(predicted) + " bytes (" +
                      gib(predicted) + ", predicted from the topology), over the limit of " +
@@ -118,10 +131,10 @@ WriteResult write_tessellation(const Tessellator& tessellator, const WriteOption
     throw UsageError("Draco compression is for glb and gltf output");
   }
   switch (options.format) {
-    case OutputFormat::kGlb: return write_glb(tessellator, options);
+    case OutputFormat::kGlb: return write_glb(tessellator, numbering, options);
     case OutputFormat::kGltf: return write_gltf(tessellator, options);
-    case OutputFormat::kObj: return write_obj(tessellator, options);
-    case OutputFormat::kPly: return write_ply(tessellator, options);
+    case OutputFormat::kObj: return write_obj(tessellator, numbering, options);
+    case OutputFormat::kPly: return write_ply(tessellator, numbering, options);
   }
   throw std::logic_error("unknown output format");
 }

@@ -93,7 +93,11 @@ char* put_face(char* p, bool uvs, std::initializer_list<std::uint64_t> corners) 
 }  // namespace
 
 WriteResult write_obj(const Tessellator& tessellator, const WriteOptions& options) {
-  const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size());
+  return write_obj(tessellator, LatticeNumbering(tessellator.welding_mesh(), tessellator.lattice_size()), options);
+}
+
+WriteResult write_obj(const Tessellator& tessellator, const LatticeNumbering& numbering,
+                      const WriteOptions& options) {
   const bool uvs = tessellator.has_uvs();
   const std::uint64_t quads = numbering.triangle_count() / 2;
   OutputFile out(options.path);

@@ -9,6 +9,11 @@
 
 namespace fdtess {
 
+class LatticeNumbering;
+
 WriteResult write_obj(const Tessellator& tessellator, const WriteOptions& options);
+// The same with the tessellation's numbering made already (as write_glb's, gltf_writer.h).
+WriteResult write_obj(const Tessellator& tessellator, const LatticeNumbering& whole,
+                      const WriteOptions& options);
 
 }  // namespace fdtess

@@ -134,7 +134,11 @@ void write_ply_faces(const LatticeNumbering& numbering, bool triangles, ByteStre
 }
 
 WriteResult write_ply(const Tessellator& tessellator, const WriteOptions& options) {
-  const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size());
+  return write_ply(tessellator, LatticeNumbering(tessellator.welding_mesh(), tessellator.lattice_size()), options);
+}
+
+WriteResult write_ply(const Tessellator& tessellator, const LatticeNumbering& numbering,
+                      const WriteOptions& options) {
   const bool uvs = tessellator.has_uvs();
   if (numbering.vertex_count() > kMaxPlyVertices)
     throw UsageError("the output has " + std::to_string(numbering.vertex_count()) +

@@ -14,6 +14,9 @@ class ByteStream;
 class LatticeNumbering;
 
 WriteResult write_ply(const Tessellator& tessellator, const WriteOptions& options);
+// The same with the tessellation's numbering made already (as write_glb's, gltf_writer.h).
+WriteResult write_ply(const Tessellator& tessellator, const LatticeNumbering& whole,
+                      const WriteOptions& options);
 
 // The face list of the numbering's range, as write_ply writes it after the vertices: a quad per
 // lattice quad, or with `triangles` its two triangles (a, b, c), (a, c, d); on `threads`
