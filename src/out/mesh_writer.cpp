@@ -116,8 +116,8 @@ std::uint64_t predicted_output_bytes(const Tessellator& tessellator, const Write
 }
 
 WriteResult write_tessellation(const Tessellator& tessellator, const WriteOptions& options) {
-  // One numbering for the prediction and the writer: at 200k faces it takes a tenth of the
-  // work before the first sample. The .gltf and Draco writers number parts of their own.
+  // One numbering for the prediction and the writer, not one each: numbering 200k faces takes
+  // 35M instructions, serially. The .gltf and Draco writers number parts of their own.
   const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size());
   const std::uint64_t predicted = output_bytes(tessellator, numbering, options);
   if (predicted > options.max_output_bytes)
