@@ -1,17 +1,24 @@
 #include "io/face_origins.h"
 
 #include <algorithm>
+#include <charconv>
 #include <stdexcept>
 
 namespace fdtess {
 
+std::string line_label(std::uint64_t line) {
+  char text[32] = "line ";
+  const auto end = std::to_chars(text + 5, text + sizeof text, line).ptr;
+  return std::string(text, static_cast<std::size_t>(end - text));
+}
+
 void FaceOrigins::add_line_in_new_run(std::uint64_t line) {
   // A line past 32 bits (a file of over four billion lines) keeps its number in its text.
   if (line >= kNoNumber) {
-    add_place("line " + std::to_string(line));
+    add_place(line_label(line));
     return;
   }
-  continue_run("line");
+  continue_run(kLines);
   numbers_.push_back(static_cast<std::uint32_t>(line));
 }
 
@@ -26,8 +33,8 @@ void FaceOrigins::add_copy(const FaceOrigins& other, std::size_t f) {
 }
 
 std::string FaceOrigins::operator[](std::size_t f) const {
-  const std::string& text = run_of(f).text;
-  return numbers_[f] == kNoNumber ? text : text + " " + std::to_string(numbers_[f]);
+  const std::string& text = run_of(f).text;  // kLines when the face has a number
+  return numbers_[f] == kNoNumber ? text : line_label(numbers_[f]);
 }
 
 std::vector<std::string> FaceOrigins::texts() const {
@@ -47,7 +54,7 @@ const FaceOrigins::Run& FaceOrigins::run_of(std::size_t f) const {
 
 void FaceOrigins::continue_run(std::string_view text) {
   if (runs_.empty() || runs_.back().text != text) runs_.push_back({size(), std::string(text)});
-  in_line_run_ = runs_.back().text == "line";
+  in_line_run_ = runs_.back().text == kLines;
 }
 
 }  // namespace fdtess

@@ -13,6 +13,9 @@
 
 namespace fdtess {
 
+// "line 12": how every message names a line of a text file (OBJ, MTL), and a face read from one.
+std::string line_label(std::uint64_t line);
+
 class FaceOrigins {
  public:
   // The next face came from line `line` of a text file: "line 12". Inline: it runs for every
@@ -41,9 +44,11 @@ class FaceOrigins {
 
  private:
   static constexpr std::uint32_t kNoNumber = 0xFFFFFFFF;
+  // The text of a run of faces that keep their line numbers (the places of others are whole).
+  static constexpr std::string_view kLines = "line";
   struct Run {
     std::size_t first_face;
-    std::string text;  // "line", or a whole place
+    std::string text;  // kLines, or a whole place
   };
   const Run& run_of(std::size_t f) const;
   void add_line_in_new_run(std::uint64_t line);
@@ -52,7 +57,7 @@ class FaceOrigins {
 
   std::vector<Run> runs_;
   std::vector<std::uint32_t> numbers_;  // per face: its line, or kNoNumber after a whole place
-  bool in_line_run_ = false;            // the last run's text is "line"
+  bool in_line_run_ = false;            // the last run's text is kLines
 };
 
 }  // namespace fdtess

@@ -10,6 +10,7 @@
 #include <set>
 #include <string_view>
 
+#include "io/face_origins.h"
 #include "io/obj_text.h"
 #include "util/error.h"
 
@@ -37,10 +38,10 @@ class MtlParser {
 
  private:
   [[noreturn]] void fail(const std::string& message) const {
-    throw InputError(path_, "line " + std::to_string(line_), message);
+    throw InputError(path_, line_label(line_), message);
   }
   void warn(const std::string& message) {
-    library_.warnings.push_back(path_ + ":line " + std::to_string(line_) + ": " + message);
+    library_.warnings.push_back(path_ + ":" + line_label(line_) + ": " + message);
   }
   double number(Fields& fields, std::string_view field) const;
   void parse_diffuse(Fields& fields);
@@ -171,7 +172,7 @@ MtlLibrary read_mtl(std::istream& in, const std::string& path) {
   std::string line;
   std::size_t number = 0;
   while (std::getline(in, line)) parser.parse_line(line, ++number);  // '\r' is a blank
-  if (in.bad()) throw InputError(path, "line " + std::to_string(number + 1), "read error");
+  if (in.bad()) throw InputError(path, line_label(number + 1), "read error");
   return parser.finish();
 }
 

@@ -45,13 +45,6 @@ constexpr std::int64_t kMaxElements = std::numeric_limits<std::uint32_t>::max();
 // The name used for the input in messages: InputError prints "<stdin>" for an empty name.
 std::string message_name(const std::string& source) { return source == "-" ? "" : source; }
 
-// "line 12", the place every message names (faces keep only the number: FaceOrigins).
-std::string line_label(std::size_t line) {
-  char text[32] = "line ";
-  const auto end = std::to_chars(text + 5, text + sizeof text, line).ptr;
-  return std::string(text, static_cast<std::size_t>(end - text));
-}
-
 // Splits a stream into physical lines ending at "\n", "\r\n" or a lone "\r", holding at most
 // one line and one chunk in memory. A line can also be read in place (peek, then
 // consume_line), without being split off first.
