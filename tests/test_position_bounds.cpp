@@ -120,6 +120,21 @@ TEST(PositionBounds, TessellateAFewFacesOfAFineSmoothSurface) {
   }
 }
 
+TEST(PositionBounds, OnASphereTessellateOnlyTheFacesAtThePoles) {
+  // Each pole of this sphere is a vertex of 4 faces. Every face's one-ring reaches past the
+  // pole's limit, since a convex surface's control points stand off it, so boxes of control
+  // points take many faces about each pole; the box of a face's own Bezier points takes those 4.
+  const ControlMesh control = moved("tests/data/mesh/cube_sphere_20.obj", 5.0);
+  TessellationOptions options;
+  options.depth = 3;
+  const Tessellator t(control, options);
+  const LatticeNumbering numbering(t.welding_mesh(), t.lattice_size());
+  std::uint64_t tessellated = 0;
+  const Bounds found = position_bounds(t, numbering, nullptr, &tessellated);
+  EXPECT_TRUE(same_bits(found, whole_pass_bounds(t, numbering)));
+  EXPECT_EQ(tessellated, 6u * 4u);
+}
+
 TEST(PositionBounds, AZeroExtremeTakesTheWholePassForItsSign) {
   // open_grid lies in z = 0: which zero the pass keeps depends on the samples' order.
   const ControlMesh control = load_mesh("data/open_grid.obj");
