@@ -4,6 +4,7 @@
 #include <cctype>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -279,8 +280,27 @@ std::vector<FaceRange> gltf_parts(const Tessellator& tessellator, std::uint64_t 
                      });
 }
 
+// The numbering of one part: the tessellation's own where the part is the whole mesh, which
+// saves numbering it again (35M instructions at 200k faces), else the part's.
+class PartNumbering {
+ public:
+  PartNumbering(const Tessellator& tessellator, const LatticeNumbering& whole, FaceRange part) {
+    if (part.first == whole.range().first && part.last == whole.range().last) {
+      numbering_ = &whole;
+    } else {
+      own_.emplace(tessellator.welding_mesh(), tessellator.lattice_size(), part);
+      numbering_ = &*own_;
+    }
+  }
+  const LatticeNumbering& operator*() const { return *numbering_; }
+
+ private:
+  std::optional<LatticeNumbering> own_;
+  const LatticeNumbering* numbering_ = nullptr;
+};
+
 // Binary data in NAME.bin files; the JSON last, when the bounds are known.
-WriteResult write_gltf_external(const Tessellator& tessellator, WorkMeter& meter,
+WriteResult write_gltf_external(const Tessellator& tessellator, const LatticeNumbering& whole, WorkMeter& meter,
                                 const std::vector<FaceRange>& ranges, OutputFile& json_out) {
   const WriteOptions& options = meter.options();
   std::vector<Part> parts;
@@ -289,7 +309,8 @@ WriteResult write_gltf_external(const Tessellator& tessellator, WorkMeter& meter
   std::string buffers;
   WriteResult result;
   for (std::size_t p = 0; p < ranges.size(); ++p) {
-    const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size(), ranges[p]);
+    const PartNumbering part(tessellator, whole, ranges[p]);
+    const LatticeNumbering& numbering = *part;
     parts.push_back(make_part(numbering, p, tessellator.has_uvs()));
     const GltfBinName name = gltf_bin_name(options.path, p);
     bins.push_back(std::make_unique<OutputFile>(name.path));
@@ -313,15 +334,14 @@ WriteResult write_gltf_external(const Tessellator& tessellator, WorkMeter& meter
 }
 
 // Everything in the one stream: the buffers as base64 data URIs at the end of the JSON.
-WriteResult write_gltf_embedded(const Tessellator& tessellator, WorkMeter& meter,
+WriteResult write_gltf_embedded(const Tessellator& tessellator, const LatticeNumbering& whole, WorkMeter& meter,
                                 const std::vector<FaceRange>& ranges, OutputFile& out) {
   const WriteOptions& options = meter.options();
   std::vector<Part> parts;
   std::vector<Bounds> bounds;
-  const QuadMesh& quads = tessellator.welding_mesh();
-  const int n = tessellator.lattice_size();
   for (std::size_t p = 0; p < ranges.size(); ++p) {
-    const LatticeNumbering numbering(quads, n, ranges[p]);
+    const PartNumbering part(tessellator, whole, ranges[p]);
+    const LatticeNumbering& numbering = *part;
     parts.push_back(make_part(numbering, p, tessellator.has_uvs()));
     bounds.push_back(position_bounds(tessellator, numbering, options.cancelled));
   }
@@ -330,7 +350,8 @@ WriteResult write_gltf_embedded(const Tessellator& tessellator, WorkMeter& meter
   WriteResult result;
   result.bounds_pass = true;
   for (std::size_t p = 0; p < ranges.size(); ++p) {
-    const LatticeNumbering numbering(quads, n, ranges[p]);
+    const PartNumbering part(tessellator, whole, ranges[p]);
+    const LatticeNumbering& numbering = *part;
     std::string buffer;
     append(buffer, p ? "," : "", "{\"byteLength\":", std::to_string(parts[p].data_bytes()),
            ",\"uri\":\"data:application/octet-stream;base64,");
@@ -355,19 +376,23 @@ WriteResult write_gltf_embedded(const Tessellator& tessellator, WorkMeter& meter
 }  // namespace
 
 WriteResult write_gltf(const Tessellator& tessellator, const WriteOptions& options) {
+  return write_gltf(tessellator, LatticeNumbering(tessellator.welding_mesh(), tessellator.lattice_size()), options);
+}
+
+WriteResult write_gltf(const Tessellator& tessellator, const LatticeNumbering& whole, const WriteOptions& options) {
   const std::vector<FaceRange> ranges = gltf_parts(tessellator, options.max_buffer_bytes);
   std::uint64_t vertex_faces = 0, index_faces = 0;
   for (const FaceRange& r : ranges) {  // the index-width check, before any work
-    const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size(), r);
-    make_part(numbering, 0, tessellator.has_uvs());
-    vertex_faces += vertex_pass_faces(numbering);
+    const PartNumbering part(tessellator, whole, r);
+    make_part(*part, 0, tessellator.has_uvs());
+    vertex_faces += vertex_pass_faces(*part);
     index_faces += r.size();
   }
   OutputFile out(options.path);
   WorkMeter meter(options, (out.seekable() ? vertex_faces : 2 * vertex_faces) + index_faces);
   WriteResult result = out.seekable()
-                           ? write_gltf_external(tessellator, meter, ranges, out)
-                           : write_gltf_embedded(tessellator, meter, ranges, out);
+                           ? write_gltf_external(tessellator, whole, meter, ranges, out)
+                           : write_gltf_embedded(tessellator, whole, meter, ranges, out);
   result.buffers = ranges.size();
   return result;
 }

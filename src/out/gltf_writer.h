@@ -43,5 +43,9 @@ WriteResult write_glb(const Tessellator& tessellator, const LatticeNumbering& wh
 // predicted_glb_bytes (mesh_writer.h) from the tessellation's numbering.
 std::uint64_t predicted_glb_bytes(const LatticeNumbering& whole, bool uvs);
 WriteResult write_gltf(const Tessellator& tessellator, const WriteOptions& options);
+// The same with the tessellation's numbering, made already: a part that is the whole mesh
+// (every .gltf under WriteOptions::max_buffer_bytes) takes it instead of its own.
+WriteResult write_gltf(const Tessellator& tessellator, const LatticeNumbering& whole,
+                       const WriteOptions& options);
 
 }  // namespace fdtess

@@ -117,7 +117,8 @@ std::uint64_t predicted_output_bytes(const Tessellator& tessellator, const Write
 
 WriteResult write_tessellation(const Tessellator& tessellator, const WriteOptions& options) {
   // One numbering for the prediction and the writer, not one each: numbering 200k faces takes
-  // 35M instructions, serially. The .gltf and Draco writers number parts of their own.
+  // 35M instructions, serially. The .gltf writer numbers parts of its own past its buffer limit,
+  // the Draco writer its chunks.
   const LatticeNumbering numbering(tessellator.welding_mesh(), tessellator.lattice_size());
   const std::uint64_t predicted = output_bytes(tessellator, numbering, options);
   if (predicted > options.max_output_bytes)
@@ -132,7 +133,7 @@ WriteResult write_tessellation(const Tessellator& tessellator, const WriteOption
   }
   switch (options.format) {
     case OutputFormat::kGlb: return write_glb(tessellator, numbering, options);
-    case OutputFormat::kGltf: return write_gltf(tessellator, options);
+    case OutputFormat::kGltf: return write_gltf(tessellator, numbering, options);
     case OutputFormat::kObj: return write_obj(tessellator, numbering, options);
     case OutputFormat::kPly: return write_ply(tessellator, numbering, options);
   }
