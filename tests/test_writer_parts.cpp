@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -606,6 +607,50 @@ TEST(Base64Stream, EncodesExtendedBytesAsIfTheyWereWritten) {
   EXPECT_EQ(read_file(b), read_file(a));
   std::remove(a.c_str());
   std::remove(b.c_str());
+}
+
+// RFC 4648's base64, six bits at a time, as the definition reads.
+std::string base64_by_definition(const std::string& data) {
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string text;
+  const std::size_t bits = 8 * data.size();
+  for (std::size_t at = 0; at < bits; at += 6) {
+    int v = 0;
+    for (std::size_t b = at; b < at + 6; ++b)
+      v = 2 * v + (b < bits ? (static_cast<unsigned char>(data[b / 8]) >> (7 - b % 8)) & 1 : 0);
+    text += kAlphabet[v];
+  }
+  while (text.size() % 4) text += '=';
+  return text;
+}
+
+TEST(Base64Stream, IsRfc4648ForAnyBytesInAnyPieces) {
+  // Pieces of every length mod 3, written and extended, and one write past the output buffer
+  // (OutputFile::kBufferBytes), which the stream encodes in several pieces.
+  std::mt19937 rng(4648);
+  const std::string path = temp_path("b64.txt");
+  for (const std::size_t length : {std::size_t{0}, std::size_t{1}, std::size_t{2}, std::size_t{3}, std::size_t{1000},
+                                   std::size_t{3} * OutputFile::kBufferBytes / 2 + 1}) {
+    std::string data(length, '\0');
+    for (char& c : data) c = static_cast<char>(rng());
+    {
+      OutputFile out(path);
+      Base64Stream stream(out);
+      std::size_t at = 0;
+      while (at < length) {
+        const std::size_t piece = std::min<std::size_t>(length - at, rng() % 2 ? rng() % 8 : length);
+        if (rng() % 2 && piece <= OutputFile::kBufferBytes)
+          std::memcpy(stream.extend(piece), data.data() + at, piece);
+        else
+          stream.write(data.data() + at, piece);
+        at += piece;
+      }
+      stream.finish();
+      out.commit();
+    }
+    EXPECT_EQ(read_file(path), base64_by_definition(data)) << length << " bytes";
+  }
+  std::remove(path.c_str());
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "out/binary_stream.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cstring>
 #include <stdexcept>
@@ -24,8 +25,10 @@ unsigned char* Base64Stream::extend(std::size_t bytes) {
   // ByteStream's limit, held here as the file holds it, so that a writer is right on both.
   if (bytes > OutputFile::kBufferBytes) throw std::logic_error("Base64Stream::extend past the buffer");
   encode_extended();
-  extended_.resize(bytes);
-  return extended_.data();
+  // Not a resized vector: that would zero every byte before the caller writes it.
+  if (!extended_) extended_ = std::make_unique_for_overwrite<unsigned char[]>(OutputFile::kBufferBytes);
+  extended_bytes_ = bytes;
+  return extended_.get();
 }
 
 void Base64Stream::finish() {
@@ -34,23 +37,67 @@ void Base64Stream::finish() {
 }
 
 void Base64Stream::encode_extended() {
-  encode(extended_.data(), extended_.size());
-  extended_.clear();
+  encode(extended_.get(), extended_bytes_);
+  extended_bytes_ = 0;
 }
 
-void Base64Stream::encode(const unsigned char* p, std::size_t bytes) {
-  for (std::size_t k = 0; k < bytes; ++k) {
-    carry_[held_++] = p[k];
-    if (held_ == 3) emit(3);
+namespace {
+
+constexpr char kBase64Alphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+// The two characters of every 12 bits: a triple of bytes is two lookups.
+constexpr std::array<std::array<char, 2>, 4096> base64_pairs() {
+  std::array<std::array<char, 2>, 4096> t{};
+  for (int v = 0; v < 4096; ++v) t[v] = {kBase64Alphabet[v >> 6], kBase64Alphabet[v & 63]};
+  return t;
+}
+constexpr std::array<std::array<char, 2>, 4096> kBase64Pairs = base64_pairs();
+
+// `triples` whole triples of bytes from p as 4 characters each at out. Two triples at a time
+// from one 8-byte load while 8 bytes remain (4 instructions a byte instead of 6).
+void encode_triples(const unsigned char* p, std::size_t triples, unsigned char* out) {
+  std::size_t t = 0;
+  for (; t + 3 <= triples; t += 2, p += 6, out += 8) {  // reads p[0..7]: within the 3 triples
+    std::uint64_t w;
+    std::memcpy(&w, p, 8);
+    if constexpr (std::endian::native == std::endian::little) w = __builtin_bswap64(w);
+    std::memcpy(out, kBase64Pairs[(w >> 52) & 4095].data(), 2);
+    std::memcpy(out + 2, kBase64Pairs[(w >> 40) & 4095].data(), 2);
+    std::memcpy(out + 4, kBase64Pairs[(w >> 28) & 4095].data(), 2);
+    std::memcpy(out + 6, kBase64Pairs[(w >> 16) & 4095].data(), 2);
+  }
+  for (; t < triples; ++t, p += 3, out += 4) {
+    const std::uint32_t v = (std::uint32_t(p[0]) << 16) | (std::uint32_t(p[1]) << 8) | p[2];
+    std::memcpy(out, kBase64Pairs[v >> 12].data(), 2);
+    std::memcpy(out + 2, kBase64Pairs[v & 4095].data(), 2);
   }
 }
 
+}  // namespace
+
+void Base64Stream::encode(const unsigned char* p, std::size_t bytes) {
+  if (held_) {  // the triple a write before began
+    for (; held_ < 3 && bytes; --bytes) carry_[held_++] = *p++;
+    if (held_ < 3) return;
+    emit(3);
+  }
+  // Whole triples straight into the file's buffer, a piece at a time: a write(4) per triple
+  // cost 30 instructions a byte.
+  constexpr std::size_t kPieceTriples = OutputFile::kBufferBytes / 4;
+  while (bytes >= 3) {
+    const std::size_t triples = std::min(bytes / 3, kPieceTriples);
+    encode_triples(p, triples, out_.extend(4 * triples));
+    p += 3 * triples;
+    bytes -= 3 * triples;
+  }
+  for (; bytes; --bytes) carry_[held_++] = *p++;
+}
+
 void Base64Stream::emit(int n) {
-  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   for (int k = n; k < 3; ++k) carry_[k] = 0;
   const std::uint32_t v = (std::uint32_t(carry_[0]) << 16) | (std::uint32_t(carry_[1]) << 8) | carry_[2];
-  char text[4] = {kAlphabet[(v >> 18) & 63], kAlphabet[(v >> 12) & 63],
-                  n > 1 ? kAlphabet[(v >> 6) & 63] : '=', n > 2 ? kAlphabet[v & 63] : '='};
+  char text[4] = {kBase64Alphabet[(v >> 18) & 63], kBase64Alphabet[(v >> 12) & 63],
+                  n > 1 ? kBase64Alphabet[(v >> 6) & 63] : '=', n > 2 ? kBase64Alphabet[v & 63] : '='};
   out_.write(text, 4);
   held_ = 0;
 }

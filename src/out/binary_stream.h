@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -64,7 +65,8 @@ class Base64Stream final : public ByteStream {
   OutputFile& out_;
   unsigned char carry_[3] = {};
   int held_ = 0;
-  std::vector<unsigned char> extended_;  // the bytes of the last extend(), not yet encoded
+  std::unique_ptr<unsigned char[]> extended_;  // OutputFile::kBufferBytes, made on the first extend()
+  std::size_t extended_bytes_ = 0;             // of them, the last extend()'s, not yet encoded
 };
 
 // A run of vertices as vertex_bytes(uvs) little-endian records each (store_vertex_le), at out.
