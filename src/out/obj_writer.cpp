@@ -1,6 +1,7 @@
 #include "out/obj_writer.h"
 
 #include <charconv>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -15,8 +16,10 @@ namespace {
 
 // Text is assembled in a chunk of this size before it goes to the output.
 constexpr std::size_t kChunk = 1 << 16;
-// Longest line: "f" and 4 corners of " N/N/N" with N up to 20 digits.
-constexpr std::size_t kMaxLine = 1 + 4 * (1 + 3 * 20 + 2) + 1;
+// Longest line: "f" and 4 corners of " N/N/N" with N up to 20 digits, and the slack of
+// put_corner's fixed-size copies past the line's end.
+constexpr std::size_t kMaxIndexDigits = 20;
+constexpr std::size_t kMaxLine = 1 + 4 * (1 + 3 * kMaxIndexDigits + 2) + 1 + kMaxIndexDigits;
 
 class TextChunk {
  public:
@@ -68,19 +71,23 @@ class ObjVertexWriter : public VertexWriter {
   bool uvs_;
 };
 
-// " N//N", or " N/N/N" with texture coordinates, with N the 1-based index.
+// " N//N", or " N/N/N" with texture coordinates, with N the 1-based index. N is formatted
+// once and copied as a fixed kMaxIndexDigits bytes, whatever its length (the line's buffer has
+// the slack): two moves instead of a loop a digit.
 char* put_corner(char* p, std::uint64_t index, bool uvs) {
+  char number[kMaxIndexDigits];
+  const auto digits = static_cast<std::size_t>(std::to_chars(number, number + kMaxIndexDigits, index + 1).ptr - number);
   *p++ = ' ';
-  char* start = p;
-  p = std::to_chars(p, p + 20, index + 1).ptr;
-  const std::size_t digits = static_cast<std::size_t>(p - start);
+  std::memcpy(p, number, kMaxIndexDigits);
+  p += digits;
   *p++ = '/';
   if (uvs) {
-    for (std::size_t k = 0; k < digits; ++k) *p++ = start[k];
+    std::memcpy(p, number, kMaxIndexDigits);
+    p += digits;
   }
   *p++ = '/';
-  for (std::size_t k = 0; k < digits; ++k) *p++ = start[k];
-  return p;
+  std::memcpy(p, number, kMaxIndexDigits);
+  return p + digits;
 }
 
 char* put_face(char* p, bool uvs, std::initializer_list<std::uint64_t> corners) {
