@@ -12,6 +12,8 @@ UvRows::UvRows(const Tessellator* uv_tessellator, const std::vector<std::array<V
     worker_ = std::make_unique<TessellationWorker>(*uv_tessellator);
     band_rows_ = std::max(1, kBandSamples / (size + 1));
     rows_.resize(static_cast<std::size_t>(band_rows_) * (size + 1));
+  } else {
+    rows_.resize(static_cast<std::size_t>(size) + 1);
   }
 }
 
@@ -32,6 +34,18 @@ Vec2r UvRows::at(int i, int j) {
   }
   if (j < band_begin_ || j >= band_end_) fill(j);
   return rows_[static_cast<std::size_t>(j - band_begin_) * (n_ + 1) + i];
+}
+
+const Vec2r* UvRows::row(int j) {
+  if (!worker_) {  // the row as a band of one
+    if (j != band_begin_) {
+      for (int i = 0; i <= n_; ++i) rows_[static_cast<std::size_t>(i)] = at(i, j);
+      band_begin_ = j, band_end_ = j + 1;
+    }
+    return rows_.data();
+  }
+  if (j < band_begin_ || j >= band_end_) fill(j);
+  return rows_.data() + static_cast<std::size_t>(j - band_begin_) * (n_ + 1);
 }
 
 // Keeps the UV mesh's points (u, v, 0) of the band as UVs.

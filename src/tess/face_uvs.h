@@ -24,6 +24,9 @@ class UvRows {
   ~UvRows();
   void begin(std::uint32_t face);
   Vec2r at(int i, int j);
+  // Row j's size + 1 UVs, the same values as at(), valid until the next call of row() for
+  // another row or of begin().
+  const Vec2r* row(int j);
 
  private:
   static constexpr int kBandSamples = 1 << 15;
@@ -35,7 +38,7 @@ class UvRows {
   double inv_n_ = 1.0 / n_;
   std::unique_ptr<TessellationWorker> worker_;
   int band_rows_ = 1;
-  std::vector<Vec2r> rows_;
+  std::vector<Vec2r> rows_;  // the band's rows; in linear mode, the one row() made last
   std::uint32_t face_ = 0;
   int band_begin_ = -1, band_end_ = -1;
 };

@@ -21,6 +21,9 @@ class SeamPositions {
     for (Segment& s : segments_) s.first = s.last = -1;
   }
 
+  // Whether the face begun borrows any position.
+  bool active() const { return borrows_ != nullptr; }
+
   // Replaces p by the borrowed position where (i, j) is a borrowed sample.
   void apply(int i, int j, Vec3r& p) {
     if (!borrows_ || (i != 0 && i != n_ && j != 0 && j != n_)) return;

@@ -64,9 +64,10 @@ class SpanBuffer {
       d = rest_;
       skip = 0;
       if constexpr (kTextured) {
+        const Vec2r* uv = uvs_->row(j) + i;
         for (int k = 0; k < m; ++k) {
           borrowed_->apply(i + k, j, positions_[count_ + k]);
-          uvs_buf_[count_ + k] = uvs_->at(i + k, j);
+          uvs_buf_[count_ + k] = uv[k];
         }
       }
       count_ += m;
@@ -126,11 +127,41 @@ struct RowsToSink {
   }
 };
 
+// The same with texture coordinates and the positions borrowed across UV seams, exactly as
+// SpanBuffer<true> has them: the same spans, each border sample given its borrowed position in
+// the same order. `scratch` (kSpanCapacity positions) takes a span whose positions are
+// borrowed, unless the span is there already.
+struct TexturedRowsToSink {
+  SampleSink& sink;
+  std::uint32_t face;
+  int length;
+  UvRows& uvs;
+  SeamPositions& borrowed;
+  Vec3r* scratch;
+  void row(int j, const Vec3r* positions, const Vec3r* normals, bool unit_normals) {
+    const Vec2r* uv = uvs.row(j);
+    const int n = length - 1;
+    for (int first = 0; first < length; first += kSpanCapacity) {
+      const int count = std::min(kSpanCapacity, length - first);
+      const Vec3r* p = positions + first;
+      if (borrowed.active()) {
+        if (p != scratch) std::copy(p, p + count, scratch);
+        // Seams lie on the face's border: all of rows 0 and n, the ends of the others.
+        for (int k = 0; k < count; ++k)
+          if (const int i = first + k; j == 0 || j == n || i == 0 || i == n) borrowed.apply(i, j, scratch[k]);
+        p = scratch;
+      }
+      sink.samples({face, j, first, count, p, normals ? normals + first : nullptr, uv + first, unit_normals});
+    }
+  }
+};
+
 // Rows [row_begin, row_end) of a plan that is_point_lattice() takes, of at most
 // kSpanCapacity points each: the points' values as they are, the normals with no promise
 // (SpanBuffer's point() makes none either, so the bytes are the same as through FaceEmitter).
+template <class Rows>
 void emit_point_rows(const FacePlan& plan, int row_begin, int row_end, bool normals, SpanArrays& spans,
-                     RowsToSink& rows) {
+                     Rows& rows) {
   const int n = plan.size + 1;
   for (int j = row_begin; j < row_end; ++j) {
     const PlacedPoint* row = plan.points.data() + static_cast<std::size_t>(j) * n;
@@ -322,6 +353,12 @@ void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin
     st.whole_patch.emit(st.plan.patches[0], row_begin, row_end, rows);
   } else if (!st.uvs && st.plan.size < kSpanCapacity && is_point_lattice(st.plan)) {
     RowsToSink rows{sink, id, st.plan.size + 1};
+    emit_point_rows(st.plan, row_begin, row_end, st.normals, st.spans, rows);
+  } else if (st.uvs && WholePatchEmitter::takes(st.plan)) {
+    TexturedRowsToSink rows{sink, id, st.plan.size + 1, *st.uvs, *st.borrowed, st.spans.positions};
+    st.whole_patch.emit(st.plan.patches[0], row_begin, row_end, rows);
+  } else if (st.uvs && st.plan.size < kSpanCapacity && is_point_lattice(st.plan)) {
+    TexturedRowsToSink rows{sink, id, st.plan.size + 1, *st.uvs, *st.borrowed, st.spans.positions};
     emit_point_rows(st.plan, row_begin, row_end, st.normals, st.spans, rows);
   } else if (st.uvs) {
     SpanBuffer<true> buffer(sink, st.normals, st.uvs.get(), st.borrowed.get(), st.spans);
