@@ -103,9 +103,11 @@ TEST(PositionBounds, WithoutTextureCoordinatesAreTheWholeBoundsOfThePass) {
   EXPECT_TRUE(same_bits(found.uv_max, zero));
 }
 
-TEST(PositionBounds, TessellateAFewFacesOfAFineSmoothSurface) {
-  // A sphere of 2,400 quads, off the origin: the faces whose control points reach past the
-  // limit surface's extremes are those about the six poles.
+TEST(PositionBounds, OnASphereTessellateOnlyTheFacesAtThePoles) {
+  // A sphere of 2,400 quads, off the origin; each of its six poles is a vertex of 4 faces.
+  // Every face's one-ring reaches past the pole's limit, since a convex surface's control points
+  // stand off it, so boxes of control points take many faces about each pole; the box of a
+  // face's own Bezier points takes those 4.
   const ControlMesh control = moved("tests/data/mesh/cube_sphere_20.obj", 5.0);
   for (const int depth : {1, 3}) {
     TessellationOptions options;
@@ -114,25 +116,9 @@ TEST(PositionBounds, TessellateAFewFacesOfAFineSmoothSurface) {
     const LatticeNumbering numbering(t.welding_mesh(), t.lattice_size());
     std::uint64_t tessellated = 0;
     const Bounds found = position_bounds(t, numbering, nullptr, &tessellated);
-    const Bounds whole = whole_pass_bounds(t, numbering);
-    EXPECT_TRUE(same_bits(found, whole));
-    EXPECT_LT(tessellated * 10, t.faces()) << tessellated << " of " << t.faces() << " faces";
+    EXPECT_TRUE(same_bits(found, whole_pass_bounds(t, numbering)));
+    EXPECT_EQ(tessellated, 6u * 4u) << "at depth " << depth;
   }
-}
-
-TEST(PositionBounds, OnASphereTessellateOnlyTheFacesAtThePoles) {
-  // Each pole of this sphere is a vertex of 4 faces. Every face's one-ring reaches past the
-  // pole's limit, since a convex surface's control points stand off it, so boxes of control
-  // points take many faces about each pole; the box of a face's own Bezier points takes those 4.
-  const ControlMesh control = moved("tests/data/mesh/cube_sphere_20.obj", 5.0);
-  TessellationOptions options;
-  options.depth = 3;
-  const Tessellator t(control, options);
-  const LatticeNumbering numbering(t.welding_mesh(), t.lattice_size());
-  std::uint64_t tessellated = 0;
-  const Bounds found = position_bounds(t, numbering, nullptr, &tessellated);
-  EXPECT_TRUE(same_bits(found, whole_pass_bounds(t, numbering)));
-  EXPECT_EQ(tessellated, 6u * 4u);
 }
 
 TEST(PositionBounds, AZeroExtremeTakesTheWholePassForItsSign) {
