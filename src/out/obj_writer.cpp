@@ -75,7 +75,7 @@ class ObjVertexWriter : public VertexWriter {
 // once and copied as a fixed kMaxIndexDigits bytes, whatever its length (the line's buffer has
 // the slack): two moves instead of a loop a digit.
 char* put_corner(char* p, std::uint64_t index, bool uvs) {
-  char number[kMaxIndexDigits];
+  char number[kMaxIndexDigits] = {};  // whole, so that the fixed-size copies copy no indeterminate bytes
   const auto digits = static_cast<std::size_t>(std::to_chars(number, number + kMaxIndexDigits, index + 1).ptr - number);
   *p++ = ' ';
   std::memcpy(p, number, kMaxIndexDigits);

@@ -2,8 +2,9 @@
 // The bounds of a vertex pass's positions without the pass: glTF's POSITION accessor needs its
 // min and max before the data, and a stream that cannot seek back (a pipe) cannot have them
 // patched in after. A patch of the limit surface lies in the convex hull of the control points
-// it depends on (every Catmull-Clark and crease weight is non-negative), so only the faces whose
-// control points reach past the extremes found so far are tessellated.
+// it depends on (every Catmull-Clark and crease weight is non-negative), and a regular face's
+// patch in the tighter hull of its Bezier points, so only the faces whose points reach past the
+// extremes found so far are tessellated.
 #include <cstdint>
 #include <functional>
 
