@@ -7,18 +7,19 @@ namespace {
 
 // The process before it reads anything: code, libraries, allocator arenas, stack.
 constexpr std::uint64_t kProcessBytes = std::uint64_t{8} << 20;
-// Per corner: the soup (an index and a share of the face's offset and origin), the CGAL
-// Surface_mesh halfedge pair and its properties, the quad mesh's copy, and the writer's
-// lattice numbering. Fitted to the 200k-quad cube-sphere (about 200 bytes a corner measured).
-constexpr std::uint64_t kBytesPerCorner = 200;
-// Per vertex: position in the soup, the CGAL point and connectivity, the quad mesh's copy.
-constexpr std::uint64_t kBytesPerVertex = 96;
-// One Catmull-Clark step first: the quad mesh has one quad per input corner (measured on a
-// triangulated cube-sphere: about 60 bytes a corner more than an all-quad input).
-constexpr std::uint64_t kBytesPerRefinedCorner = 80;
+// Per corner: the soup (an index, and a share of the face's offset and origin), the CGAL
+// Surface_mesh's halfedge pair and its properties, the quad mesh's tables, and the writer's
+// lattice numbering; per vertex, its position in the soup and in the mesh, and its flags.
+// Fitted to the 200k-quad cube sphere (803,736 corners, 200,936 vertices): 53.8 MiB at depths
+// 1 to 5, -j 1, where these give 54.0 MiB.
+constexpr std::uint64_t kBytesPerCorner = 50;
+constexpr std::uint64_t kBytesPerVertex = 40;
+// One Catmull-Clark step first: the quad mesh has one quad per input corner. Fitted to the
+// same sphere with each quad cut in two triangles (1,205,604 corners): 239.7 MiB.
+constexpr std::uint64_t kBytesPerRefinedCorner = 145;
 // Texture coordinates: the UV mesh (uv_mesh.h) and its quad mesh, a second copy of the
-// topology (measured on the 200k-quad cube-sphere with a UV per vertex: 80 bytes a corner).
-constexpr std::uint64_t kBytesPerUvCorner = 80;
+// topology. Fitted to the quad sphere with a UV per vertex: 101.2 MiB, 47.4 MiB more.
+constexpr std::uint64_t kBytesPerUvCorner = 62;
 // A glTF file is held whole, then parsed into buffers of about its size, while the soup is
 // built from them.
 constexpr std::uint64_t kWholeFileCopies = 3;
