@@ -146,6 +146,36 @@ TEST(UvTessellation, SmoothUvsThatAreThePositionsXyWithoutSeamsFollowThePosition
   }
 }
 
+// A sphere of 2,400 quads with its positions' xy as UVs, one per vertex: textured, no seam.
+// Its faces are regular, irregular at the cube's corners, and of every plan between.
+PolygonSoup seamless_textured_sphere() {
+  PolygonSoup s = read_obj_file(source_path("tests/data/mesh/cube_sphere_20.obj"));
+  for (const auto& p : s.positions) s.uvs.push_back({p[0], p[1]});
+  s.corner_uv = s.face_vertices;
+  return s;
+}
+
+TEST(UvTessellation, WithoutSeamsTextureCoordinatesChangeNoPositionOrNormal) {
+  // The textured faces take the untextured ones' paths (the four-row kernel, point lattices,
+  // the general emitter), so every sample's position and normal are the same to the bit.
+  for (const PolygonSoup& soup : {seamless_textured_sphere(), grid_with_dart_seam(false)}) {
+    const ControlMesh control = build_control_mesh(soup);
+    for (const UvMode mode : {UvMode::kLinear, UvMode::kBoundaries, UvMode::kSmooth}) {
+      for (int depth = 1; depth <= 3; ++depth) {
+        const Samples plain = tessellate(control, UvMode::kNone, depth);
+        const Samples textured = tessellate(control, mode, depth);
+        ASSERT_EQ(plain.size(), textured.size());
+        for (const auto& [key, s] : textured) {
+          const CollectedSample& p = plain.at(key);
+          ASSERT_TRUE(s.has_uv);
+          ASSERT_TRUE(same_bits(s.position, p.position) && same_bits(s.normal, p.normal))
+              << soup.source << " depth " << depth << " face " << std::get<0>(key);
+        }
+      }
+    }
+  }
+}
+
 TEST(UvTessellation, LinearUvsAreBilinearInEachFace) {
   const ControlMesh control = build_control_mesh(cube_of_islands());
   for (const auto& [key, s] : tessellate(control, UvMode::kLinear, 3)) {
