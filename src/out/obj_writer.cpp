@@ -16,10 +16,13 @@ namespace {
 
 // Text is assembled in a chunk of this size before it goes to the output.
 constexpr std::size_t kChunk = 1 << 16;
-// Longest line: "f" and 4 corners of " N/N/N" with N up to 20 digits, and the slack of
-// put_corner's fixed-size copies past the line's end.
+// Longest text between two TextChunk::done(): with --triangles, a quad's two lines, each "f",
+// 3 corners of " N/N/N" with N up to 20 digits and "\n" (a quad's one line of 4 corners is
+// shorter), and the slack of put_corner's fixed-size copies past the end.
 constexpr std::size_t kMaxIndexDigits = 20;
-constexpr std::size_t kMaxLine = 1 + 4 * (1 + 3 * kMaxIndexDigits + 2) + 1 + kMaxIndexDigits;
+constexpr std::size_t kMaxCorner = 1 + 3 * kMaxIndexDigits + 2;
+constexpr std::size_t kMaxLine = 2 * (1 + 3 * kMaxCorner + 1) + kMaxIndexDigits;
+static_assert(kMaxLine >= 1 + 4 * kMaxCorner + 1 + kMaxIndexDigits, "a quad's line fits too");
 
 class TextChunk {
  public:
