@@ -25,6 +25,9 @@
 //   mixed  a cube-sphere of 6 x 9 x 9 quads (bench/make_mesh.py --grid 9) with 54 of its quads
 //          split into two triangles: 432 quads + 108 triangles, 8 vertices of valence 3 and 108
 //          of valence 5; fdtess and OpenSubdiv both take one global Catmull-Clark step first.
+// With --instructions, MESH may also be a file (.obj, .gltf, .glb), read as fdtess reads it:
+// a triangle mesh, for one, where every face after the global step has two extraordinary
+// corners.
 //
 // Counting (counters items_per_second and vertices_per_second):
 //   samples   limit samples as each method produces them: fdtess (2^d' + 1)^2 per face of its
@@ -58,6 +61,7 @@
 #include <tuple>
 #include <vector>
 
+#include "io/read_input.h"
 #include "mesh/control_mesh.h"
 #include "tess/tessellator.h"
 
@@ -152,9 +156,20 @@ fdtess::PolygonSoup mixed_soup(int n) {
 
 const fdtess::PolygonSoup& soup_for(const std::string& name) {
   static const fdtess::PolygonSoup torus = torus_soup(32, 16), mixed = mixed_soup(9);
+  static std::map<std::string, fdtess::PolygonSoup> files;
   if (name == "torus") return torus;
   if (name == "mixed") return mixed;
-  throw std::invalid_argument("unknown mesh " + name + " (torus, mixed)");
+  if (name.find('.') != std::string::npos) {
+    auto it = files.find(name);
+    if (it == files.end()) {
+      fdtess::PolygonSoup soup = fdtess::read_input(name, fdtess::ReadOptions{});
+      soup.uvs.clear();  // positions and normals only, as every method here gives
+      soup.corner_uv.clear();
+      it = files.emplace(name, std::move(soup)).first;
+    }
+    return it->second;
+  }
+  throw std::invalid_argument("unknown mesh " + name + " (torus, mixed, or a file)");
 }
 
 // ---- OpenSubdiv's view of a soup ----
