@@ -79,7 +79,8 @@ void Base64Stream::encode(const unsigned char* p, std::size_t bytes) {
   if (held_) {  // the triple a write before began
     for (; held_ < 3 && bytes; --bytes) carry_[held_++] = *p++;
     if (held_ < 3) return;
-    emit(3);
+    encode_triples(carry_, 1, out_.extend(4));
+    held_ = 0;
   }
   // Whole triples straight into the file's buffer, a piece at a time: a write(4) per triple
   // cost 30 instructions a byte.
@@ -93,6 +94,7 @@ void Base64Stream::encode(const unsigned char* p, std::size_t bytes) {
   for (; bytes; --bytes) carry_[held_++] = *p++;
 }
 
+// The last, partial triple of n < 3 bytes, padded with "=".
 void Base64Stream::emit(int n) {
   for (int k = n; k < 3; ++k) carry_[k] = 0;
   const std::uint32_t v = (std::uint32_t(carry_[0]) << 16) | (std::uint32_t(carry_[1]) << 8) | carry_[2];

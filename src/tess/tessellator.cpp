@@ -129,29 +129,26 @@ struct RowsToSink {
 
 // The same with texture coordinates and the positions borrowed across UV seams, exactly as
 // SpanBuffer<true> has them: the same spans, each border sample given its borrowed position in
-// the same order. `scratch` (kSpanCapacity positions) takes a span whose positions are
-// borrowed, unless the span is there already.
+// the same order. The emitters hand over rows of their own buffers, written in place.
 struct TexturedRowsToSink {
   SampleSink& sink;
   std::uint32_t face;
   int length;
   UvRows& uvs;
   SeamPositions& borrowed;
-  Vec3r* scratch;
-  void row(int j, const Vec3r* positions, const Vec3r* normals, bool unit_normals) {
+  void row(int j, Vec3r* positions, const Vec3r* normals, bool unit_normals) {
     const Vec2r* uv = uvs.row(j);
     const int n = length - 1;
+    if (borrowed.active() && (j == 0 || j == n)) {  // seams lie on the face's border
+      for (int i = 0; i <= n; ++i) borrowed.apply(i, j, positions[i]);
+    } else if (borrowed.active()) {
+      borrowed.apply(0, j, positions[0]);
+      borrowed.apply(n, j, positions[n]);
+    }
     for (int first = 0; first < length; first += kSpanCapacity) {
       const int count = std::min(kSpanCapacity, length - first);
-      const Vec3r* p = positions + first;
-      if (borrowed.active()) {
-        if (p != scratch) std::copy(p, p + count, scratch);
-        // Seams lie on the face's border: all of rows 0 and n, the ends of the others.
-        for (int k = 0; k < count; ++k)
-          if (const int i = first + k; j == 0 || j == n || i == 0 || i == n) borrowed.apply(i, j, scratch[k]);
-        p = scratch;
-      }
-      sink.samples({face, j, first, count, p, normals ? normals + first : nullptr, uv + first, unit_normals});
+      sink.samples({face, j, first, count, positions + first, normals ? normals + first : nullptr, uv + first,
+                    unit_normals});
     }
   }
 };
@@ -355,10 +352,10 @@ void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin
     RowsToSink rows{sink, id, st.plan.size + 1};
     emit_point_rows(st.plan, row_begin, row_end, st.normals, st.spans, rows);
   } else if (st.uvs && WholePatchEmitter::takes(st.plan)) {
-    TexturedRowsToSink rows{sink, id, st.plan.size + 1, *st.uvs, *st.borrowed, st.spans.positions};
+    TexturedRowsToSink rows{sink, id, st.plan.size + 1, *st.uvs, *st.borrowed};
     st.whole_patch.emit(st.plan.patches[0], row_begin, row_end, rows);
   } else if (st.uvs && st.plan.size < kSpanCapacity && is_point_lattice(st.plan)) {
-    TexturedRowsToSink rows{sink, id, st.plan.size + 1, *st.uvs, *st.borrowed, st.spans.positions};
+    TexturedRowsToSink rows{sink, id, st.plan.size + 1, *st.uvs, *st.borrowed};
     emit_point_rows(st.plan, row_begin, row_end, st.normals, st.spans, rows);
   } else if (st.uvs) {
     SpanBuffer<true> buffer(sink, st.normals, st.uvs.get(), st.borrowed.get(), st.spans);
