@@ -9,6 +9,7 @@
 #include "tess/face_plan_cache.h"
 #include "tess/row_kernel.h"
 #include "tess/gather.h"
+#include "tess/lattice_emitter.h"
 #include "mesh/uv_mesh.h"
 #include "tess/face_uvs.h"
 #include "tess/seam_positions.h"
@@ -277,7 +278,7 @@ const QuadMesh& Tessellator::welding_mesh() const {
 struct TessellationWorker::State {
   State(const Tessellator& t, const TessellationOptions& o, int max_valence, const QuadMesh& quads)
       : gatherer(quads), planner(o.boundary, t.crease_method_, max_valence), extraordinary(*t.plan_cache_, t.face_depth_),
-        emitter(o.normals), whole_patch(o.normals), normals(o.normals) {
+        emitter(o.normals), whole_patch(o.normals), lattice(o.normals), normals(o.normals) {
     neighbourhood.reserve(neighbourhood_quads(max_valence), neighbourhood_points(max_valence));
   }
   // Texture coordinates and seam values, for a tessellator that has UVs.
@@ -292,6 +293,7 @@ struct TessellationWorker::State {
   ControlGrid fast_grid;
   FaceEmitter<double> emitter;
   WholePatchEmitter whole_patch;
+  LatticeEmitter lattice;
   SpanArrays spans;
   bool normals;
   std::size_t planned_face = SIZE_MAX;
@@ -357,6 +359,12 @@ void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin
   } else if (st.uvs && st.plan.size < kSpanCapacity && is_point_lattice(st.plan)) {
     TexturedRowsToSink rows{sink, id, st.plan.size + 1, *st.uvs, *st.borrowed};
     emit_point_rows(st.plan, row_begin, row_end, st.normals, st.spans, rows);
+  } else if (!st.uvs && LatticeEmitter::takes(st.plan)) {
+    RowsToSink rows{sink, id, st.plan.size + 1};
+    st.lattice.emit(st.plan, row_begin, row_end, rows);
+  } else if (st.uvs && LatticeEmitter::takes(st.plan)) {
+    TexturedRowsToSink rows{sink, id, st.plan.size + 1, *st.uvs, *st.borrowed};
+    st.lattice.emit(st.plan, row_begin, row_end, rows);
   } else if (st.uvs) {
     SpanBuffer<true> buffer(sink, st.normals, st.uvs.get(), st.borrowed.get(), st.spans);
     buffer.begin(id);
