@@ -92,6 +92,47 @@ TEST(SmallPatch, GivesTheSameBitsAsRowsAndAsAPlansPoints) {
   }
 }
 
+TEST(SmallPatch, EvaluatesASubPatchsRowsFromAnyPointOnAtAnyStride) {
+  // Sizes 1 and 2: the whole-face sampler's bits. Size 4: the forward differences' samples to
+  // rounding. Every size: only the points asked for are written, and without normals the
+  // same positions.
+  std::mt19937 rng(13);
+  for (const int size : {1, 2, 4}) {
+    const ControlGrid grid = random_grid(rng);
+    const int n = size + 1, stride = n + 3;
+    Rows fd(size);
+    WholePatchEmitter(true).emit({0, 0, size, grid}, 0, n, fd);
+    std::vector<Vec3r> whole(n * n), whole_normals(n * n);
+    if (size <= kMaxSampledPatchSize) sample_whole_patch_rows({0, 0, size, grid}, whole.data(), whole_normals.data());
+    for (int first = 0; first < n; ++first)
+      for (int last = first; last < n; ++last) {
+        int skip[kMaxEvaluatedPatchSize + 1];
+        for (int j = 0; j < n; ++j) skip[j] = (j * 3 + first) % (n + 1);  // n: the whole row skipped
+        const Vec3r unwritten{-1, -2, -3};
+        std::vector<Vec3r> positions(n * stride, unwritten), normals(n * stride, unwritten), alone(n * stride, unwritten);
+        sample_patch_rows(grid.data(), size, first, last, skip, positions.data(), normals.data(), stride);
+        sample_patch_rows(grid.data(), size, first, last, skip, alone.data(), nullptr, stride);
+        for (int j = 0; j < n; ++j)
+          for (int i = 0; i < stride; ++i) {
+            const int k = j * stride + i;
+            const bool asked = j >= first && j <= last && i >= skip[j] && i < n;
+            if (!asked) {
+              EXPECT_TRUE(same_bits(positions[k], unwritten) && same_bits(normals[k], unwritten))
+                  << "size " << size << ": point " << i << " of row " << j << " was not asked for";
+              continue;
+            }
+            EXPECT_TRUE(same_bits(alone[k], positions[k])) << "without normals";
+            if (size <= kMaxSampledPatchSize) {
+              EXPECT_TRUE(same_bits(positions[k], whole[j * n + i])) << "size " << size;
+              EXPECT_TRUE(same_bits(normals[k], whole_normals[j * n + i])) << "size " << size;
+            }
+            EXPECT_LT(distance(positions[k], fd.positions[j * n + i]), 2e-12) << "size " << size;
+            EXPECT_LT(distance(normals[k], fd.normals[j * n + i]), 1e-12) << "size " << size;
+          }
+      }
+  }
+}
+
 TEST(SmallPatch, GivesAZeroNormalWhereTheTangentsGiveNone) {
   ControlGrid point, line;
   for (int s = 0; s < 16; ++s) {

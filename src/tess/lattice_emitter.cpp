@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "tess/small_patch.h"
 #include "tess/whole_patch_emitter.h"
 
 namespace fdtess {
@@ -43,6 +44,10 @@ void LatticeEmitter::fill(const FacePlan& plan, int row_begin, int row_end) {
 
 void LatticeEmitter::place_patch(const PlacedPatch& patch, int row_begin, int row_end) {
   const int n = patch.size, i0 = patch.i0;
+  if (n <= kMaxEvaluatedPatchSize) {
+    evaluate_patch(patch, row_begin, row_end);
+    return;
+  }
   start_patch_rows(patch.grid.data(), n, normals_, starts_);
   const int first = std::max(patch.j0, row_begin), last = std::min(patch.j0 + n, row_end - 1);
   for (int j = patch.j0; j < first; ++j) step_rows(starts_, normals_);
@@ -74,6 +79,23 @@ void LatticeEmitter::place_patch(const PlacedPatch& patch, int row_begin, int ro
     if (j < patch.j0 + n) step_rows(starts_, normals_);
   }
   flush_group(patch, last + 1 - held, held, held_start);
+}
+
+// place_patch() for a small patch, evaluated at its points (small_patch.h).
+void LatticeEmitter::evaluate_patch(const PlacedPatch& patch, int row_begin, int row_end) {
+  const int n = patch.size, i0 = patch.i0, j0 = patch.j0;
+  const int first = std::max(j0, row_begin), last = std::min(j0 + n, row_end - 1);
+  int skip[kMaxEvaluatedPatchSize + 1];
+  for (int j = first; j <= last; ++j) {
+    const int start = std::max(cursor_[j], i0), count = i0 + n + 1 - start;
+    skip[j - j0] = start - i0;
+    if (count <= 0) continue;
+    cursor_[j] = i0 + n + 1;
+    covered_[j] |= points_from(start, count);
+    unit_[j] = false;
+  }
+  sample_patch_rows(patch.grid.data(), n, first - j0, last - j0, skip, position_row(j0) + i0,
+                    normals_ ? normal_row(j0) + i0 : nullptr, static_cast<std::size_t>(stride_));
 }
 
 // Writes samples start .. i0 + size of rows first_row .. first_row + held - 1 from group_, and

@@ -1,5 +1,7 @@
 #include "tess/small_patch.h"
 
+#include <stdexcept>
+
 #include "tess/forward_difference.h"
 #include "util/vec3.h"
 
@@ -7,13 +9,14 @@ namespace fdtess {
 namespace {
 
 constexpr int kMaxPoints = kMaxSampledPatchSize + 1;  // lattice points per side
+constexpr int kMaxBasisPoints = kMaxEvaluatedPatchSize + 1;
 
 // The uniform cubic B-spline basis and its derivative (bspline_basis) at t = k / size,
 // k = 0 .. size, as constants, so that the terms of zero weight (a third of them) are left out
 // when the loops below are unrolled.
 struct LatticeBasis {
-  double value[kMaxPoints][4];
-  double slope[kMaxPoints][4];
+  double value[kMaxBasisPoints][4];
+  double slope[kMaxBasisPoints][4];
 };
 
 constexpr LatticeBasis lattice_basis(int size) {
@@ -97,7 +100,63 @@ void sample_lattice(const Vec3r* grid, int size, Vec3r* positions, Vec3r* normal
   else sample<2>(grid, positions, normals, along, across);
 }
 
+// sample()'s values at rows first_row .. last_row, from point skip[r] on in row r, into arrays
+// of row length `stride`.
+template <int kSize>
+inline __attribute__((always_inline)) void sample_rows(const Vec3r* grid, int first_row, int last_row,
+                                                       const int* skip, Vec3r* positions, Vec3r* normals,
+                                                       std::size_t stride) {
+  constexpr int n = kSize + 1;
+  constexpr const LatticeBasis& basis = kBasis<kSize>;
+  V4d p[16];
+#pragma GCC unroll 16
+  for (int s = 0; s < 16; ++s) p[s] = V4d{grid[s].x, grid[s].y, grid[s].z, 0.0};
+#pragma GCC unroll 5
+  for (int j = 0; j < n; ++j) {
+    if (j < first_row || j > last_row || skip[j] >= n) continue;
+    V4d column[4], slope[4];
+#pragma GCC unroll 4
+    for (int a = 0; a < 4; ++a) {
+      const V4d* const points[4] = {&p[a], &p[4 + a], &p[8 + a], &p[12 + a]};
+      weighted(basis.value[j], points, column[a]);
+      if (normals) weighted(basis.slope[j], points, slope[a]);
+    }
+    const V4d* const columns[4] = {&column[0], &column[1], &column[2], &column[3]};
+    const V4d* const slopes[4] = {&slope[0], &slope[1], &slope[2], &slope[3]};
+    Vec3r* row = positions + j * stride;
+    Vec3r* normal_row = normals ? normals + j * stride : nullptr;
+#pragma GCC unroll 5
+    for (int i = 0; i < n; ++i) {
+      if (i < skip[j]) continue;
+      V4d v;
+      weighted(basis.value[i], columns, v);
+      store(v, row[i]);
+      if (!normals) continue;
+      Vec3r du, dv;
+      weighted(basis.slope[i], columns, v);
+      store(v, du);
+      weighted(basis.value[i], slopes, v);
+      store(v, dv);
+      unit_normal(du, dv, normal_row[i]);
+    }
+  }
+}
+
+__attribute__((target_clones("avx2", "default")))
+void sample_sub_patch(const Vec3r* grid, int size, int first_row, int last_row, const int* skip,
+                      Vec3r* positions, Vec3r* normals, std::size_t stride) {
+  if (size == 1) sample_rows<1>(grid, first_row, last_row, skip, positions, normals, stride);
+  else if (size == 2) sample_rows<2>(grid, first_row, last_row, skip, positions, normals, stride);
+  else sample_rows<4>(grid, first_row, last_row, skip, positions, normals, stride);
+}
+
 }  // namespace
+
+void sample_patch_rows(const Vec3r* grid, int size, int first_row, int last_row, const int* skip,
+                       Vec3r* positions, Vec3r* normals, std::size_t stride) {
+  if (size != 1 && size != 2 && size != 4) throw std::logic_error("a sub-patch size sample_patch_rows has no basis for");
+  sample_sub_patch(grid, size, first_row, last_row, skip, positions, normals, stride);
+}
 
 void sample_whole_patch(FacePlan& plan) {
   const int n = plan.size + 1;

@@ -8,6 +8,8 @@
 // Irregular faces already end this way: a tabulated plan (face_plan_cache.h) samples its
 // sub-patches of at most this size at their lattice points, so such a face's plan is a
 // lattice of points alone. Both kinds then go out row by row straight from the points.
+#include <cstddef>
+
 #include "tess/face_plan.h"
 
 namespace fdtess {
@@ -32,6 +34,18 @@ void sample_whole_patch(FacePlan& plan);
 // The same positions and normals (null: none) of a whole-face `patch` of at most
 // kMaxSampledPatchSize quads a side, straight into row-major arrays of (size + 1)^2.
 void sample_whole_patch_rows(const PlacedPatch& patch, Vec3r* positions, Vec3r* normals);
+
+// Sub-patches of at most this many quads per side that a face's lattice buffer takes
+// (lattice_emitter.h) are evaluated the same way, at their points: below 8 quads a side, the
+// forward differences' set-up (start_patch_rows) and short rows cost more per point.
+inline constexpr int kMaxEvaluatedPatchSize = 4;
+
+// Rows first_row .. last_row (of the patch's own 0 .. size) of a sub-patch of `size` in
+// 1, 2, 4 quads a side with control grid `grid`, evaluated as sample_whole_patch does: row r's
+// points skip[r] .. size go to positions[r * stride + i] (and normals, when not null); a
+// row whose skip[r] exceeds size is left alone.
+void sample_patch_rows(const Vec3r* grid, int size, int first_row, int last_row, const int* skip,
+                       Vec3r* positions, Vec3r* normals, std::size_t stride);
 
 // Whether `plan` is its lattice's (size + 1)^2 points alone, one per lattice point in row
 // order (j, then i), so that row j is points [j (size + 1), (j + 1) (size + 1)).
