@@ -78,6 +78,18 @@ void expect_identical(const FacePlan& a, const FacePlan& b) {
   }
 }
 
+// Points of `plan` that lie on one of its patches (whose sample every emitter takes instead).
+int points_on_patches(const FacePlan& plan) {
+  int on = 0;
+  for (const PlacedPoint& pt : plan.points)
+    for (const PlacedPatch& p : plan.patches)
+      if (pt.i >= p.i0 && pt.i <= p.i0 + p.size && pt.j >= p.j0 && pt.j <= p.j0 + p.size) {
+        ++on;
+        break;
+      }
+  return on;
+}
+
 // The faces of a mesh that the regular fast path does not take.
 std::vector<std::uint32_t> irregular_faces(const QuadMesh& quads) {
   NeighbourhoodGatherer gatherer(quads);
@@ -108,6 +120,7 @@ TEST(FacePlanCache, TabulatedPlansMatchThePlannerOnEveryIrregularFace) {
         ++served;
         SCOPED_TRACE(f);
         expect_same_samples(planned, tabulated);
+        EXPECT_EQ(points_on_patches(tabulated), 0) << "a table computes no point that a patch gives";
       }
       EXPECT_GT(served, 0u) << "the mesh has smooth closed irregular faces for the tables";
       EXPECT_GT(cache.tables(), 0u);

@@ -208,10 +208,18 @@ std::vector<double> LinearFacePlan::sample_small_patches(const std::vector<doubl
   }
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const Candidate& x, const Candidate& y) { return x.j < y.j || (x.j == y.j && x.i < y.i); });
+  // A point on a kept patch's border is that patch's sample wherever the plan is emitted
+  // (FaceEmitter and LatticeEmitter take a patch's samples before any point): no rows for it.
+  auto on_kept_patch = [&](const Candidate& c) {
+    for (const Placement& pl : kept)
+      if (c.i >= pl.i0 && c.i <= pl.i0 + pl.size && c.j >= pl.j0 && c.j <= pl.j0 + pl.size) return true;
+    return false;
+  };
   mask_points_.clear();
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     const Candidate& c = candidates[k];
     if (k > 0 && candidates[k - 1].i == c.i && candidates[k - 1].j == c.j) continue;
+    if (on_kept_patch(c)) continue;
     mask_points_.push_back({c.i, c.j});
     const auto begin = sampled.begin() + static_cast<std::ptrdiff_t>(c.rows);
     out.insert(out.end(), begin, begin + static_cast<std::ptrdiff_t>(kRowsPerMaskPoint * stride));
