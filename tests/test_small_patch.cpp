@@ -94,8 +94,8 @@ TEST(SmallPatch, GivesTheSameBitsAsRowsAndAsAPlansPoints) {
 
 TEST(SmallPatch, EvaluatesASubPatchsRowsFromAnyPointOnAtAnyStride) {
   // Sizes 1 and 2: the whole-face sampler's bits. Size 4: the forward differences' samples to
-  // rounding. Every size: only the points asked for are written, and without normals the
-  // same positions.
+  // rounding. Every size: only the points asked for are written (and the slack after a row's
+  // last), and without normals the same positions.
   std::mt19937 rng(13);
   for (const int size : {1, 2, 4}) {
     const ControlGrid grid = random_grid(rng);
@@ -116,6 +116,8 @@ TEST(SmallPatch, EvaluatesASubPatchsRowsFromAnyPointOnAtAnyStride) {
           for (int i = 0; i < stride; ++i) {
             const int k = j * stride + i;
             const bool asked = j >= first && j <= last && i >= skip[j] && i < n;
+            const bool slack = j >= first && j <= last && skip[j] < n && i == n;  // kRowKernelSlack
+            if (slack) continue;
             if (!asked) {
               EXPECT_TRUE(same_bits(positions[k], unwritten) && same_bits(normals[k], unwritten))
                   << "size " << size << ": point " << i << " of row " << j << " was not asked for";

@@ -1,8 +1,10 @@
 #include "tess/small_patch.h"
 
+#include <cstring>
 #include <stdexcept>
 
 #include "tess/forward_difference.h"
+#include "tess/lane_vectors.h"
 #include "util/vec3.h"
 
 namespace fdtess {
@@ -100,8 +102,24 @@ void sample_lattice(const Vec3r* grid, int size, Vec3r* positions, Vec3r* normal
   else sample<2>(grid, positions, normals, along, across);
 }
 
+// Lanes x, y, z to `out`, and lane w over the next element's x (kRowKernelSlack).
+inline __attribute__((always_inline)) void store_with_slack(const V4d& v, Vec3r* out) {
+  std::memcpy(static_cast<void*>(out), &v, sizeof v);
+}
+
+// normalized(cross(du, dv)) of util/vec3.h, in the lanes: the cross product's products and
+// differences as fd_row takes them (one shuffle of each tangent), the squared length summed
+// x, y, z, and zero where the length is not positive. The same operations, so the same bits.
+inline __attribute__((always_inline)) void unit_normal(const V4d& du, const V4d& dv, V4d& out) {
+  const V4d c_zxy = du * FDTESS_SHUFFLE(dv, 1, 2, 0, 3) - FDTESS_SHUFFLE(du, 1, 2, 0, 3) * dv;
+  const V4d c = FDTESS_SHUFFLE(c_zxy, 1, 2, 0, 3);
+  const V4d squared = c * c;
+  const double len = __builtin_sqrt(squared[0] + squared[1] + squared[2]);
+  out = len > 0 ? c * (1.0 / len) : V4d{0, 0, 0, 0};
+}
+
 // sample()'s values at rows first_row .. last_row, from point skip[r] on in row r, into arrays
-// of row length `stride`.
+// of row length `stride` (and the slack after each row's last point).
 template <int kSize>
 inline __attribute__((always_inline)) void sample_rows(const Vec3r* grid, int first_row, int last_row,
                                                        const int* skip, Vec3r* positions, Vec3r* normals,
@@ -130,14 +148,13 @@ inline __attribute__((always_inline)) void sample_rows(const Vec3r* grid, int fi
       if (i < skip[j]) continue;
       V4d v;
       weighted(basis.value[i], columns, v);
-      store(v, row[i]);
+      store_with_slack(v, row + i);
       if (!normals) continue;
-      Vec3r du, dv;
-      weighted(basis.slope[i], columns, v);
-      store(v, du);
-      weighted(basis.value[i], slopes, v);
-      store(v, dv);
-      unit_normal(du, dv, normal_row[i]);
+      V4d du, dv, normal;
+      weighted(basis.slope[i], columns, du);
+      weighted(basis.value[i], slopes, dv);
+      unit_normal(du, dv, normal);
+      store_with_slack(normal, normal_row + i);
     }
   }
 }

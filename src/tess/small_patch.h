@@ -42,8 +42,9 @@ inline constexpr int kMaxEvaluatedPatchSize = 4;
 
 // Rows first_row .. last_row (of the patch's own 0 .. size) of a sub-patch of `size` in
 // 1, 2, 4 quads a side with control grid `grid`, evaluated as sample_whole_patch does: row r's
-// points skip[r] .. size go to positions[r * stride + i] (and normals, when not null); a
-// row whose skip[r] exceeds size is left alone.
+// points skip[r] .. size go to positions[r * stride + i] (and normals, when not null), and
+// the element after the row's last point may be overwritten (kRowKernelSlack); a row whose
+// skip[r] exceeds size is left alone.
 void sample_patch_rows(const Vec3r* grid, int size, int first_row, int last_row, const int* skip,
                        Vec3r* positions, Vec3r* normals, std::size_t stride);
 
