@@ -2,6 +2,7 @@
 // ratios compare methods measured side by side on the same machine state.
 //
 //     tessellate [Google Benchmark flags]                 samples/s of every method
+//     FDTESS_BENCH_MESH=FILE tessellate [flags]           and of fdtess and Bfr on FILE
 //     tessellate --instructions METHOD MESH DEPTH         one pass, for callgrind
 //
 // Methods, each producing limit positions and unit normals from exact first derivatives:
@@ -53,6 +54,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <memory>
@@ -449,6 +451,20 @@ void run_benchmark(benchmark::State& state, const std::string& method, const std
 }
 
 void register_all() {
+  // A mesh file of the user's, e.g. a triangle mesh: fdtess against Bfr only (Far refines the
+  // whole mesh, CGAL gives no limit), up to depth 6.
+  if (const char* file = std::getenv("FDTESS_BENCH_MESH"))
+    for (const char* method : {"Fdtess", "Bfr"}) {
+      const std::string mesh = file;
+      const std::string name = std::string(method) + "/" + mesh.substr(mesh.find_last_of('/') + 1);
+      benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& s) { run_benchmark(s, method, mesh); })
+          ->ArgName("depth")
+          ->Arg(4)
+          ->Arg(5)
+          ->Arg(6)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+    }
   for (const char* mesh : {"torus", "mixed"})
     for (const char* method : {"Fdtess", "Bfr", "FarFull", "FarPrimvar", "Cgal"}) {
       const std::string name = std::string(method) + "/" + mesh;

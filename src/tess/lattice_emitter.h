@@ -1,14 +1,17 @@
 #pragma once
 // The rows of a face of many sub-patches (an irregular face's split), through a buffer of the
-// whole lattice: each sub-patch is forward-differenced into it four rows at a time by
-// fd_four_rows wherever it gives all four rows whole, then the mask points fill the gaps, and
-// the rows go out in order. FaceEmitter gives the same rows one patch's run at a time through
-// fd_row, whose set-up and short loops cost more than the samples themselves on the small
-// patches near an extraordinary vertex.
+// whole lattice: each sub-patch writes the points it owns into it, then the mask points fill
+// the gaps, and the rows go out in order. FaceEmitter gives the same rows one patch's run at a
+// time through fd_row, whose set-up and short loops cost more than the samples themselves on
+// the small patches near an extraordinary vertex. Here:
+// - a sub-patch of more than kMaxEvaluatedPatchSize quads a side is forward-differenced as
+//   FaceEmitter does it, its runs of 9 samples or more four rows at a time by fd_four_rows;
+// - a smaller one is evaluated at its points from the B-spline basis (small_patch.h), which
+//   costs less than setting up its forward differences, and differs from them by rounding.
 //
 // Every lattice point comes from the patch FaceEmitter takes it from (the first, in (i0, j0)
-// order, that covers it) by the same steps, and fd_four_rows gives fd_row's bits, so the
-// samples are FaceEmitter's to the bit, for any band of rows.
+// order, that covers it), and fd_four_rows gives fd_row's bits, so the forward-differenced
+// samples are FaceEmitter's to the bit; any band of rows gives the whole face's bits.
 //
 // The buffer is a fixed one, for lattices of up to kMaxSize quads a side (52 KiB): the
 // tessellator's memory stays the same whatever the depth. Larger faces are left to
@@ -18,6 +21,7 @@
 
 #include "tess/face_plan.h"
 #include "tess/row_kernel.h"
+#include "tess/small_patch.h"
 
 namespace fdtess {
 

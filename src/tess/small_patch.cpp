@@ -54,6 +54,25 @@ inline __attribute__((always_inline)) void unit_normal(const Vec3r& along, const
   out = normalized(cross(along, across));
 }
 
+// The 16 control points as vectors (x, y, z, 0).
+inline __attribute__((always_inline)) void load_grid(const Vec3r* grid, V4d (&p)[16]) {
+#pragma GCC unroll 16
+  for (int s = 0; s < 16; ++s) p[s] = V4d{grid[s].x, grid[s].y, grid[s].z, 0.0};
+}
+
+// The four column curves at one row's v, from that row's basis weights, and their slopes in v
+// when `slopes` is set.
+inline __attribute__((always_inline)) void column_curves(const double (&value)[4], const double (&slope)[4],
+                                                         const V4d (&p)[16], bool slopes, V4d (&column)[4],
+                                                         V4d (&column_slope)[4]) {
+#pragma GCC unroll 4
+  for (int a = 0; a < 4; ++a) {
+    const V4d* const points[4] = {&p[a], &p[4 + a], &p[8 + a], &p[12 + a]};
+    weighted(value, points, column[a]);
+    if (slopes) weighted(slope, points, column_slope[a]);
+  }
+}
+
 // The positions and unit normals at the (kSize + 1)^2 lattice points, in row order (and the
 // tangents, when `along` is not null): first the four column curves and their slopes at each
 // row's v, then each point along its row.
@@ -63,17 +82,11 @@ inline __attribute__((always_inline)) void sample(const Vec3r* grid, Vec3r* posi
   constexpr int n = kSize + 1;
   constexpr const LatticeBasis& basis = kBasis<kSize>;
   V4d p[16];
-#pragma GCC unroll 16
-  for (int s = 0; s < 16; ++s) p[s] = V4d{grid[s].x, grid[s].y, grid[s].z, 0.0};
+  load_grid(grid, p);
 #pragma GCC unroll 3
   for (int j = 0; j < n; ++j) {
     V4d column[4], slope[4];
-#pragma GCC unroll 4
-    for (int a = 0; a < 4; ++a) {
-      const V4d* const points[4] = {&p[a], &p[4 + a], &p[8 + a], &p[12 + a]};
-      weighted(basis.value[j], points, column[a]);
-      weighted(basis.slope[j], points, slope[a]);
-    }
+    column_curves(basis.value[j], basis.slope[j], p, true, column, slope);
     const V4d* const columns[4] = {&column[0], &column[1], &column[2], &column[3]};
     const V4d* const slopes[4] = {&slope[0], &slope[1], &slope[2], &slope[3]};
 #pragma GCC unroll 3
@@ -127,18 +140,12 @@ inline __attribute__((always_inline)) void sample_rows(const Vec3r* grid, int fi
   constexpr int n = kSize + 1;
   constexpr const LatticeBasis& basis = kBasis<kSize>;
   V4d p[16];
-#pragma GCC unroll 16
-  for (int s = 0; s < 16; ++s) p[s] = V4d{grid[s].x, grid[s].y, grid[s].z, 0.0};
+  load_grid(grid, p);
 #pragma GCC unroll 5
   for (int j = 0; j < n; ++j) {
     if (j < first_row || j > last_row || skip[j] >= n) continue;
     V4d column[4], slope[4];
-#pragma GCC unroll 4
-    for (int a = 0; a < 4; ++a) {
-      const V4d* const points[4] = {&p[a], &p[4 + a], &p[8 + a], &p[12 + a]};
-      weighted(basis.value[j], points, column[a]);
-      if (normals) weighted(basis.slope[j], points, slope[a]);
-    }
+    column_curves(basis.value[j], basis.slope[j], p, normals != nullptr, column, slope);
     const V4d* const columns[4] = {&column[0], &column[1], &column[2], &column[3]};
     const V4d* const slopes[4] = {&slope[0], &slope[1], &slope[2], &slope[3]};
     Vec3r* row = positions + j * stride;

@@ -7,7 +7,9 @@
 //
 // Irregular faces already end this way: a tabulated plan (face_plan_cache.h) samples its
 // sub-patches of at most this size at their lattice points, so such a face's plan is a
-// lattice of points alone. Both kinds then go out row by row straight from the points.
+// lattice of points alone. Both kinds then go out row by row straight from the points. In a
+// larger irregular face, the sub-patches of up to kMaxEvaluatedPatchSize quads a side are
+// evaluated the same way, at the points of the face's lattice they own (lattice_emitter.h).
 #include <cstddef>
 
 #include "tess/face_plan.h"
