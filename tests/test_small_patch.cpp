@@ -8,6 +8,7 @@
 #include <cstring>
 #include <random>
 #include <set>
+#include <span>
 #include <vector>
 
 #include "tess/small_patch.h"
@@ -58,7 +59,7 @@ TEST(SmallPatch, SamplesAWholeFaceWhereItsForwardDifferencesDoToRounding) {
       Rows fd(size);
       WholePatchEmitter(true).emit(plan.patches[0], 0, size + 1, fd);
       const int n = size + 1;
-      std::vector<Vec3r> positions(n * n), normals(n * n);
+      std::vector<Vec3r> positions(n * n + kRowKernelSlack), normals(n * n + kRowKernelSlack);
       sample_whole_patch_rows(plan.patches[0], positions.data(), normals.data());
       for (int k = 0; k < n * n; ++k) {
         // Control points of magnitude ~2e3, whose rounding is 2.3e-13: a few roundings.
@@ -76,7 +77,7 @@ TEST(SmallPatch, GivesTheSameBitsAsRowsAndAsAPlansPoints) {
     const PlacedPatch patch = plan.patches[0];
     ASSERT_TRUE(samples_whole_patch(plan));
     const int n = size + 1;
-    std::vector<Vec3r> positions(n * n), normals(n * n);
+    std::vector<Vec3r> positions(n * n + kRowKernelSlack), normals(n * n + kRowKernelSlack);
     sample_whole_patch_rows(patch, positions.data(), normals.data());
     sample_whole_patch(plan);
     ASSERT_TRUE(is_point_lattice(plan)) << "the points replace the patch, in row order";
@@ -86,7 +87,7 @@ TEST(SmallPatch, GivesTheSameBitsAsRowsAndAsAPlansPoints) {
       EXPECT_TRUE(same_bits(s.normal, normals[k])) << "size " << size << ", sample " << k;
       EXPECT_TRUE(same_bits(s.normal, normalized(cross(s.along, s.across)))) << "the normal is the tangents'";
     }
-    std::vector<Vec3r> positions_only(n * n);
+    std::vector<Vec3r> positions_only(n * n + kRowKernelSlack);
     sample_whole_patch_rows(patch, positions_only.data(), nullptr);
     for (int k = 0; k < n * n; ++k) EXPECT_TRUE(same_bits(positions_only[k], positions[k])) << "without normals";
   }
@@ -102,7 +103,7 @@ TEST(SmallPatch, EvaluatesASubPatchsRowsFromAnyPointOnAtAnyStride) {
     const int n = size + 1, stride = n + 3;
     Rows fd(size);
     WholePatchEmitter(true).emit({0, 0, size, grid}, 0, n, fd);
-    std::vector<Vec3r> whole(n * n), whole_normals(n * n);
+    std::vector<Vec3r> whole(n * n + kRowKernelSlack), whole_normals(n * n + kRowKernelSlack);
     if (size <= kMaxSampledPatchSize) sample_whole_patch_rows({0, 0, size, grid}, whole.data(), whole_normals.data());
     for (int first = 0; first < n; ++first)
       for (int last = first; last < n; ++last) {
@@ -143,9 +144,9 @@ TEST(SmallPatch, GivesAZeroNormalWhereTheTangentsGiveNone) {
   }
   for (const ControlGrid& grid : {point, line}) {
     const FacePlan plan = whole_patch_plan(2, grid);
-    Vec3r positions[9], normals[9];
+    Vec3r positions[9 + kRowKernelSlack], normals[9 + kRowKernelSlack];
     sample_whole_patch_rows(plan.patches[0], positions, normals);
-    for (const Vec3r& normal : normals) {
+    for (const Vec3r& normal : std::span(normals, 9)) {
       EXPECT_EQ(normal.x, 0.0);
       EXPECT_EQ(normal.y, 0.0);
       EXPECT_EQ(normal.z, 0.0);

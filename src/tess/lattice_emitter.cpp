@@ -42,6 +42,17 @@ void LatticeEmitter::fill(const FacePlan& plan, int row_begin, int row_end) {
   place_points(plan, row_begin, row_end);
 }
 
+// Row j's points that `patch` gives, the ones no patch before it took (FaceEmitter's rule):
+// from the returned point to the patch's last, none when that is past it. Marks them taken.
+int LatticeEmitter::claim(const PlacedPatch& patch, int j) {
+  const int start = std::max(cursor_[j], patch.i0), end = patch.i0 + patch.size + 1;
+  if (start < end) {
+    cursor_[j] = end;
+    covered_[j] |= points_from(start, end - start);
+  }
+  return start;
+}
+
 void LatticeEmitter::place_patch(const PlacedPatch& patch, int row_begin, int row_end) {
   const int n = patch.size, i0 = patch.i0;
   if (n <= kMaxEvaluatedPatchSize) {
@@ -55,14 +66,12 @@ void LatticeEmitter::place_patch(const PlacedPatch& patch, int row_begin, int ro
   // a left neighbour's border) go to fd_four_rows together.
   int held = 0, held_start = i0;
   for (int j = first; j <= last; ++j) {
-    const int start = std::max(cursor_[j], i0), count = i0 + n + 1 - start;
+    const int start = claim(patch, j), count = i0 + n + 1 - start;
     if (held > 0 && start != held_start) {
       flush_group(patch, j - held, held, held_start);
       held = 0;
     }
     if (count > 0) {
-      cursor_[j] = i0 + n + 1;
-      covered_[j] |= points_from(start, count);
       if (count < kMinGroupedRun) {
         // Writes one sample of slack past the run, where no patch before this one has written.
         fd_row(starts_.d[0], start - i0, count, position_row(j) + start, normals_ ? normal_row(j) + start : nullptr);
@@ -87,12 +96,8 @@ void LatticeEmitter::evaluate_patch(const PlacedPatch& patch, int row_begin, int
   const int first = std::max(j0, row_begin), last = std::min(j0 + n, row_end - 1);
   int skip[kMaxEvaluatedPatchSize + 1];
   for (int j = first; j <= last; ++j) {
-    const int start = std::max(cursor_[j], i0), count = i0 + n + 1 - start;
-    skip[j - j0] = start - i0;
-    if (count <= 0) continue;
-    cursor_[j] = i0 + n + 1;
-    covered_[j] |= points_from(start, count);
-    unit_[j] = false;
+    skip[j - j0] = claim(patch, j) - i0;
+    if (skip[j - j0] <= n) unit_[j] = false;
   }
   sample_patch_rows(patch.grid.data(), n, first - j0, last - j0, skip, position_row(j0) + i0,
                     normals_ ? normal_row(j0) + i0 : nullptr, static_cast<std::size_t>(stride_));

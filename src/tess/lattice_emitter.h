@@ -50,6 +50,7 @@ class LatticeEmitter {
   void fill(const FacePlan& plan, int row_begin, int row_end);
   // Writes the rows of `patch` in [row_begin, row_end) that no patch before it covers.
   void place_patch(const PlacedPatch& patch, int row_begin, int row_end);
+  int claim(const PlacedPatch& patch, int j);
   void evaluate_patch(const PlacedPatch& patch, int row_begin, int row_end);
   void flush_group(const PlacedPatch& patch, int first_row, int held, int start);
   void place_points(const FacePlan& plan, int row_begin, int row_end);

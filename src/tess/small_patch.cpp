@@ -5,6 +5,7 @@
 
 #include "tess/forward_difference.h"
 #include "tess/lane_vectors.h"
+#include "tess/row_kernel.h"
 #include "util/vec3.h"
 
 namespace fdtess {
@@ -48,12 +49,6 @@ inline __attribute__((always_inline)) void weighted(const double (&w)[4], const 
   }
 }
 
-inline __attribute__((always_inline)) void store(const V4d& v, Vec3r& out) { out = {v[0], v[1], v[2]}; }
-
-inline __attribute__((always_inline)) void unit_normal(const Vec3r& along, const Vec3r& across, Vec3r& out) {
-  out = normalized(cross(along, across));
-}
-
 // The 16 control points as vectors (x, y, z, 0).
 inline __attribute__((always_inline)) void load_grid(const Vec3r* grid, V4d (&p)[16]) {
 #pragma GCC unroll 16
@@ -73,48 +68,6 @@ inline __attribute__((always_inline)) void column_curves(const double (&value)[4
   }
 }
 
-// The positions and unit normals at the (kSize + 1)^2 lattice points, in row order (and the
-// tangents, when `along` is not null): first the four column curves and their slopes at each
-// row's v, then each point along its row.
-template <int kSize>
-inline __attribute__((always_inline)) void sample(const Vec3r* grid, Vec3r* positions, Vec3r* normals,
-                                                  Vec3r* along, Vec3r* across) {
-  constexpr int n = kSize + 1;
-  constexpr const LatticeBasis& basis = kBasis<kSize>;
-  V4d p[16];
-  load_grid(grid, p);
-#pragma GCC unroll 3
-  for (int j = 0; j < n; ++j) {
-    V4d column[4], slope[4];
-    column_curves(basis.value[j], basis.slope[j], p, true, column, slope);
-    const V4d* const columns[4] = {&column[0], &column[1], &column[2], &column[3]};
-    const V4d* const slopes[4] = {&slope[0], &slope[1], &slope[2], &slope[3]};
-#pragma GCC unroll 3
-    for (int i = 0; i < n; ++i) {
-      const int k = j * n + i;
-      V4d v;
-      Vec3r du, dv;
-      weighted(basis.value[i], columns, v);
-      store(v, positions[k]);
-      weighted(basis.slope[i], columns, v);
-      store(v, du);
-      weighted(basis.value[i], slopes, v);
-      store(v, dv);
-      if (normals) unit_normal(du, dv, normals[k]);
-      if (along) {
-        along[k] = du;
-        across[k] = dv;
-      }
-    }
-  }
-}
-
-__attribute__((target_clones("avx2", "default")))
-void sample_lattice(const Vec3r* grid, int size, Vec3r* positions, Vec3r* normals, Vec3r* along, Vec3r* across) {
-  if (size == 1) sample<1>(grid, positions, normals, along, across);
-  else sample<2>(grid, positions, normals, along, across);
-}
-
 // Lanes x, y, z to `out`, and lane w over the next element's x (kRowKernelSlack).
 inline __attribute__((always_inline)) void store_with_slack(const V4d& v, Vec3r* out) {
   std::memcpy(static_cast<void*>(out), &v, sizeof v);
@@ -131,37 +84,47 @@ inline __attribute__((always_inline)) void unit_normal(const V4d& du, const V4d&
   out = len > 0 ? c * (1.0 / len) : V4d{0, 0, 0, 0};
 }
 
-// sample()'s values at rows first_row .. last_row, from point skip[r] on in row r, into arrays
-// of row length `stride` (and the slack after each row's last point).
-template <int kSize>
+// The values at rows first_row .. last_row, from point skip[r] on in row r: first the four
+// column curves and their slopes at the row's v, then each point along its row, the terms of
+// zero weight left out. Row r's point i goes to [r * stride + i] of each array (normals only
+// when not null; along and across, the two tangents, only when kTangents), with one element of
+// slack after a row's last.
+template <int kSize, bool kTangents>
 inline __attribute__((always_inline)) void sample_rows(const Vec3r* grid, int first_row, int last_row,
                                                        const int* skip, Vec3r* positions, Vec3r* normals,
-                                                       std::size_t stride) {
+                                                       Vec3r* along, Vec3r* across, std::size_t stride) {
   constexpr int n = kSize + 1;
   constexpr const LatticeBasis& basis = kBasis<kSize>;
+  const bool tangents = kTangents || normals != nullptr;
   V4d p[16];
   load_grid(grid, p);
 #pragma GCC unroll 5
   for (int j = 0; j < n; ++j) {
     if (j < first_row || j > last_row || skip[j] >= n) continue;
     V4d column[4], slope[4];
-    column_curves(basis.value[j], basis.slope[j], p, normals != nullptr, column, slope);
+    column_curves(basis.value[j], basis.slope[j], p, tangents, column, slope);
     const V4d* const columns[4] = {&column[0], &column[1], &column[2], &column[3]};
     const V4d* const slopes[4] = {&slope[0], &slope[1], &slope[2], &slope[3]};
-    Vec3r* row = positions + j * stride;
-    Vec3r* normal_row = normals ? normals + j * stride : nullptr;
+    const std::size_t row = j * stride;
 #pragma GCC unroll 5
     for (int i = 0; i < n; ++i) {
       if (i < skip[j]) continue;
       V4d v;
       weighted(basis.value[i], columns, v);
-      store_with_slack(v, row + i);
-      if (!normals) continue;
-      V4d du, dv, normal;
+      store_with_slack(v, positions + row + i);
+      if (!tangents) continue;
+      V4d du, dv;
       weighted(basis.slope[i], columns, du);
       weighted(basis.value[i], slopes, dv);
-      unit_normal(du, dv, normal);
-      store_with_slack(normal, normal_row + i);
+      if (normals) {
+        V4d normal;
+        unit_normal(du, dv, normal);
+        store_with_slack(normal, normals + row + i);
+      }
+      if constexpr (kTangents) {
+        store_with_slack(du, along + row + i);
+        store_with_slack(dv, across + row + i);
+      }
     }
   }
 }
@@ -169,9 +132,21 @@ inline __attribute__((always_inline)) void sample_rows(const Vec3r* grid, int fi
 __attribute__((target_clones("avx2", "default")))
 void sample_sub_patch(const Vec3r* grid, int size, int first_row, int last_row, const int* skip,
                       Vec3r* positions, Vec3r* normals, std::size_t stride) {
-  if (size == 1) sample_rows<1>(grid, first_row, last_row, skip, positions, normals, stride);
-  else if (size == 2) sample_rows<2>(grid, first_row, last_row, skip, positions, normals, stride);
-  else sample_rows<4>(grid, first_row, last_row, skip, positions, normals, stride);
+  if (size == 1) sample_rows<1, false>(grid, first_row, last_row, skip, positions, normals, nullptr, nullptr, stride);
+  else if (size == 2) sample_rows<2, false>(grid, first_row, last_row, skip, positions, normals, nullptr, nullptr, stride);
+  else sample_rows<4, false>(grid, first_row, last_row, skip, positions, normals, nullptr, nullptr, stride);
+}
+
+// Every lattice point of a whole face of at most kMaxSampledPatchSize quads a side, in rows of
+// size + 1, with the tangents when `along` is not null.
+__attribute__((target_clones("avx2", "default")))
+void sample_lattice(const Vec3r* grid, int size, Vec3r* positions, Vec3r* normals, Vec3r* along, Vec3r* across) {
+  const int skip[kMaxPoints] = {};
+  const std::size_t n = static_cast<std::size_t>(size) + 1;
+  if (along && size == 1) sample_rows<1, true>(grid, 0, size, skip, positions, normals, along, across, n);
+  else if (along) sample_rows<2, true>(grid, 0, size, skip, positions, normals, along, across, n);
+  else if (size == 1) sample_rows<1, false>(grid, 0, size, skip, positions, normals, nullptr, nullptr, n);
+  else sample_rows<2, false>(grid, 0, size, skip, positions, normals, nullptr, nullptr, n);
 }
 
 }  // namespace
@@ -184,8 +159,8 @@ void sample_patch_rows(const Vec3r* grid, int size, int first_row, int last_row,
 
 void sample_whole_patch(FacePlan& plan) {
   const int n = plan.size + 1;
-  Vec3r positions[kMaxPoints * kMaxPoints], normals[kMaxPoints * kMaxPoints];
-  Vec3r along[kMaxPoints * kMaxPoints], across[kMaxPoints * kMaxPoints];
+  constexpr int kRoom = kMaxPoints * kMaxPoints + kRowKernelSlack;
+  Vec3r positions[kRoom], normals[kRoom], along[kRoom], across[kRoom];
   sample_lattice(plan.patches[0].grid.data(), plan.size, positions, normals, along, across);
   plan.patches.clear();
   plan.points.clear();

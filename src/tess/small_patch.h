@@ -34,7 +34,8 @@ inline bool samples_whole_patch(const FacePlan& plan) {
 void sample_whole_patch(FacePlan& plan);
 
 // The same positions and normals (null: none) of a whole-face `patch` of at most
-// kMaxSampledPatchSize quads a side, straight into row-major arrays of (size + 1)^2.
+// kMaxSampledPatchSize quads a side, straight into row-major arrays of (size + 1)^2, which
+// need room for kRowKernelSlack more.
 void sample_whole_patch_rows(const PlacedPatch& patch, Vec3r* positions, Vec3r* normals);
 
 // Sub-patches of at most this many quads per side that a face's lattice buffer takes

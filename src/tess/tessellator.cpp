@@ -112,8 +112,6 @@ class SpanBuffer {
   RowDifferences* rest_;
 };
 
-// A whole-patch face's rows to the sink, in the spans SpanBuffer would make of them: at most
-// kSpanCapacity samples each, from the start of the row.
 // Row j of `face`, `length` samples, to the sink in spans of at most kSpanCapacity from the
 // start of the row (uvs null: none).
 __attribute__((always_inline)) inline void send_row(SampleSink& sink, std::uint32_t face, int j, int length,
@@ -126,6 +124,8 @@ __attribute__((always_inline)) inline void send_row(SampleSink& sink, std::uint3
   }
 }
 
+// A face's rows, as the row emitters hand them over, to the sink in the spans SpanBuffer would
+// make of them.
 struct RowsToSink {
   SampleSink& sink;
   std::uint32_t face;
@@ -173,20 +173,6 @@ void emit_point_rows(const FacePlan& plan, int row_begin, int row_end, bool norm
     }
     rows.row(j, spans.positions, normals ? spans.normals : nullptr, false);
   }
-}
-
-// Rows [row_begin, row_end) of `plan` through `rows` (RowsToSink or TexturedRowsToSink), by the
-// first of the row emitters that takes the plan: a whole-face patch, a lattice of points, or a
-// lattice of sub-patches small enough for the lattice buffer. False, emitting nothing, when
-// none takes it (FaceEmitter does then).
-template <class Rows>
-bool emit_as_rows(const FacePlan& plan, int row_begin, int row_end, WholePatchEmitter& whole_patch,
-                  LatticeEmitter& lattice, bool normals, SpanArrays& spans, Rows& rows) {
-  if (WholePatchEmitter::takes(plan)) whole_patch.emit(plan.patches[0], row_begin, row_end, rows);
-  else if (plan.size < kSpanCapacity && is_point_lattice(plan)) emit_point_rows(plan, row_begin, row_end, normals, spans, rows);
-  else if (LatticeEmitter::takes(plan)) lattice.emit(plan, row_begin, row_end, rows);
-  else return false;
-  return true;
 }
 
 // Rows [row_begin, row_end) of a whole-face patch small enough to sample (small_patch.h).
@@ -358,24 +344,41 @@ void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin
   }
   const auto id = static_cast<std::uint32_t>(f);
   if (row_begin == 0) sink.begin_face(id, st.plan.size);
-  if (!st.uvs) {
-    RowsToSink rows{sink, id, st.plan.size + 1};
-    if (samples_whole_patch(st.plan)) {
-      emit_sampled_rows(st.plan.patches[0], row_begin, row_end, st.normals, st.spans, rows);
-    } else if (!emit_as_rows(st.plan, row_begin, row_end, st.whole_patch, st.lattice, st.normals, st.spans, rows)) {
-      SpanBuffer<false> buffer(sink, st.normals, nullptr, nullptr, st.spans);
-      buffer.begin(id);
-      st.emitter.emit(st.plan, buffer, row_begin, row_end);
-    }
-  } else {
+  if (st.uvs) {
     st.uvs->begin(id);
     st.borrowed->begin(tess_.seams_.of(id));
+  }
+  // One flat chain, each case with its own sink: gathered into a helper taking the sink by
+  // reference, the same choices cost 480 more instructions a face (the Duck at depth 5).
+  if (!st.uvs && samples_whole_patch(st.plan)) {
+    RowsToSink rows{sink, id, st.plan.size + 1};
+    emit_sampled_rows(st.plan.patches[0], row_begin, row_end, st.normals, st.spans, rows);
+  } else if (!st.uvs && WholePatchEmitter::takes(st.plan)) {
+    RowsToSink rows{sink, id, st.plan.size + 1};
+    st.whole_patch.emit(st.plan.patches[0], row_begin, row_end, rows);
+  } else if (!st.uvs && st.plan.size < kSpanCapacity && is_point_lattice(st.plan)) {
+    RowsToSink rows{sink, id, st.plan.size + 1};
+    emit_point_rows(st.plan, row_begin, row_end, st.normals, st.spans, rows);
+  } else if (!st.uvs && LatticeEmitter::takes(st.plan)) {
+    RowsToSink rows{sink, id, st.plan.size + 1};
+    st.lattice.emit(st.plan, row_begin, row_end, rows);
+  } else if (!st.uvs) {
+    SpanBuffer<false> buffer(sink, st.normals, nullptr, nullptr, st.spans);
+    buffer.begin(id);
+    st.emitter.emit(st.plan, buffer, row_begin, row_end);
+  } else if (WholePatchEmitter::takes(st.plan)) {
     TexturedRowsToSink rows{sink, id, st.plan.size + 1, *st.uvs, *st.borrowed};
-    if (!emit_as_rows(st.plan, row_begin, row_end, st.whole_patch, st.lattice, st.normals, st.spans, rows)) {
-      SpanBuffer<true> buffer(sink, st.normals, st.uvs.get(), st.borrowed.get(), st.spans);
-      buffer.begin(id);
-      st.emitter.emit(st.plan, buffer, row_begin, row_end);
-    }
+    st.whole_patch.emit(st.plan.patches[0], row_begin, row_end, rows);
+  } else if (st.plan.size < kSpanCapacity && is_point_lattice(st.plan)) {
+    TexturedRowsToSink rows{sink, id, st.plan.size + 1, *st.uvs, *st.borrowed};
+    emit_point_rows(st.plan, row_begin, row_end, st.normals, st.spans, rows);
+  } else if (LatticeEmitter::takes(st.plan)) {
+    TexturedRowsToSink rows{sink, id, st.plan.size + 1, *st.uvs, *st.borrowed};
+    st.lattice.emit(st.plan, row_begin, row_end, rows);
+  } else {
+    SpanBuffer<true> buffer(sink, st.normals, st.uvs.get(), st.borrowed.get(), st.spans);
+    buffer.begin(id);
+    st.emitter.emit(st.plan, buffer, row_begin, row_end);
   }
   if (row_end == st.plan.size + 1) sink.end_face(id);
 }
