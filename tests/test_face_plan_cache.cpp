@@ -204,5 +204,32 @@ TEST(FacePlanCache, PlansDoNotDependOnFaceOrderOrEviction) {
   }
 }
 
+TEST(FacePlanCache, EvictsTheTablesNothingElseHoldsFirst) {
+  const QuadMesh quads = make_quad_mesh(load_mesh("data/tri_ngon.obj"), BoundaryMode::kEdgeAndCorner);
+  NeighbourhoodGatherer gatherer(quads);
+  FacePlanner planner(BoundaryMode::kEdgeAndCorner, CreaseMethod::kUniform, kMaxValence);
+  LocalMesh neighbourhood;
+  const std::vector<std::uint32_t> faces = irregular_faces(quads);
+  ASSERT_FALSE(faces.empty());
+  const int q = gatherer.gather(FaceIndex(faces[0]), neighbourhood);
+  // One face's tables at three depths are three keys; what each takes in a cache:
+  FacePlanCache probe(64u << 20);
+  std::size_t bytes[3];
+  for (int depth = 1; depth <= 3; ++depth) {
+    const std::size_t before = probe.bytes();
+    ASSERT_NE(probe.table(neighbourhood, q, depth, planner), nullptr);
+    bytes[depth - 1] = probe.bytes() - before;
+  }
+  // Room for any two of them, not for all three: the third evicts one.
+  FacePlanCache cache(bytes[0] + bytes[1] + bytes[2] - 1);
+  const std::shared_ptr<const LinearFacePlan> held = cache.table(neighbourhood, q, 1, planner);  // oldest, held
+  ASSERT_NE(cache.table(neighbourhood, q, 2, planner), nullptr);                                 // not held
+  ASSERT_NE(cache.table(neighbourhood, q, 3, planner), nullptr);
+  EXPECT_EQ(cache.tables(), 2u);
+  EXPECT_LE(cache.bytes(), cache.capacity());
+  EXPECT_EQ(cache.table(neighbourhood, q, 1, planner), held)
+      << "the least recently used table is held outside the cache: evicting it frees nothing";
+}
+
 }  // namespace
 }  // namespace fdtess::testing

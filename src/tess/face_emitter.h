@@ -3,7 +3,7 @@
 // each sub-patch keeps the forward differences of its 4 columns (the paper's outer loop) and
 // starts a row from the 4 column points whenever the row crosses it (the inner loop). All the
 // sub-patches that a row crosses advance together, so a face of any depth comes out row by
-// row with O(number of sub-patches) state: 3 per level of the split, never the lattice.
+// row with state for those sub-patches only, never for the lattice or the whole plan.
 //
 // Templated on the scalar (see forward_difference.h); `Out` receives every sample once:
 //   out.sample(i, j, position, du, dv)   (du, dv: tangents; zero when derivatives are off)
@@ -32,10 +32,12 @@ template <class T>
 class FaceEmitter {
  public:
   explicit FaceEmitter(bool derivatives) : derivatives_(derivatives) {
+    // The most a face without creases can need, so that the heap is the same at every depth.
     states_.reserve(kMaxPlacedPatches);
+    free_.reserve(kMaxPlacedPatches);
+    live_.reserve(kMaxPlacedPatches);
     order_.reserve(kMaxPlacedPatches);
     by_first_row_.reserve(kMaxPlacedPatches);
-    live_.reserve(kMaxPlacedPatches);
   }
 
   // Emits rows [row_begin, row_end) of the face (all of them by default). Rows before
@@ -48,52 +50,77 @@ class FaceEmitter {
   struct PatchState {
     const PlacedPatch* patch;
     T h;
-    CubicFd<T> column[4];       // C_a(v) = sum_b B_b(v) P[a][b]
-    QuadraticFd<T> slope[4];    // C_a'(v)
-    RowStarts rows;             // runs only: the row's start differences, stepped along v
-                                // (set up by start_patch_rows, row_kernel.h)
+    RowStarts rows;  // runs only: the row's start differences, stepped along v
+                     // (set up by start_patch_rows, row_kernel.h)
+  };
+  // The per-sample path's state of a patch, kept apart so that the runs' states stay small.
+  struct ColumnState {
+    CubicFd<T> column[4];     // C_a(v) = sum_b B_b(v) P[a][b]
+    QuadraticFd<T> slope[4];  // C_a'(v)
   };
 
   template <class Out>
   static constexpr bool kRuns = std::is_same_v<T, double> && requires(Out& o, const RowDifferences& d) { o.run(0, 0, d, 0, 0); };
 
-  void start_columns(PatchState& s) const;
-  void step_columns(PatchState& s) const;
+  void start_columns(const PatchState& s, ColumnState& c) const;
+  void step_columns(ColumnState& c) const;
   template <class Out>
-  void emit_row(const PatchState& s, int j, int first_i, Out& out) const;
+  void emit_row(const PatchState& s, const ColumnState* c, int j, int first_i, Out& out) const;  // c: null for runs
+
+  // A patch's state lives only while rows cross it, in a slot of states_ reused after it
+  // leaves: a face along a semi-sharp crease has hundreds of sub-patches at high depths, but a
+  // row crosses a few dozen, and a state is over a kilobyte.
+  struct Live {
+    std::size_t order;  // the patch's place in order_
+    std::size_t slot;   // its state in states_
+  };
+  std::size_t acquire_state();
 
   bool derivatives_;
   std::vector<PatchState> states_;
+  std::vector<ColumnState> columns_;       // the per-sample path's, by states_ slot
+  std::vector<std::size_t> free_;          // states_ slots not in use
   std::vector<const PlacedPatch*> order_;
-  std::vector<std::size_t> by_first_row_;  // states_ indices by first row
-  std::vector<std::size_t> live_;          // states_ indices of the current row's patches
+  std::vector<std::size_t> by_first_row_;  // order_ indices by first row
+  std::vector<Live> live_;                 // the current row's patches, in the order of order_
 };
 
 template <class T>
-void FaceEmitter<T>::start_columns(PatchState& s) const {
+std::size_t FaceEmitter<T>::acquire_state() {
+  if (free_.empty()) {
+    states_.emplace_back();
+    return states_.size() - 1;
+  }
+  const std::size_t slot = free_.back();
+  free_.pop_back();
+  return slot;
+}
+
+template <class T>
+void FaceEmitter<T>::start_columns(const PatchState& s, ColumnState& c) const {
   for (int a = 0; a < 4; ++a) {
     Vec3<T> p[4];
     for (int b = 0; b < 4; ++b) {
       const Vec3r& q = s.patch->grid[4 * b + a];
       p[b] = {T(q.x), T(q.y), T(q.z)};
     }
-    const auto c = bspline_coefficients(p);
-    s.column[a] = cubic_start(c, s.h);
-    if (derivatives_) s.slope[a] = derivative_start(c, s.h);
+    const auto coefficients = bspline_coefficients(p);
+    c.column[a] = cubic_start(coefficients, s.h);
+    if (derivatives_) c.slope[a] = derivative_start(coefficients, s.h);
   }
 }
 
 template <class T>
-void FaceEmitter<T>::step_columns(PatchState& s) const {
+void FaceEmitter<T>::step_columns(ColumnState& c) const {
   for (int a = 0; a < 4; ++a) {
-    s.column[a].step();
-    if (derivatives_) s.slope[a].step();
+    c.column[a].step();
+    if (derivatives_) c.slope[a].step();
   }
 }
 
 template <class T>
 template <class Out>
-void FaceEmitter<T>::emit_row(const PatchState& s, int j, int first_i, Out& out) const {
+void FaceEmitter<T>::emit_row(const PatchState& s, const ColumnState* c, int j, int first_i, Out& out) const {
   const int i0 = s.patch->i0, n = s.patch->size;
   if constexpr (kRuns<Out>) {
     // The run starts after the samples a patch to the left already gave (at most its border).
@@ -102,13 +129,13 @@ void FaceEmitter<T>::emit_row(const PatchState& s, int j, int first_i, Out& out)
     return;
   }
   Vec3<T> q[4], r[4];
-  for (int a = 0; a < 4; ++a) q[a] = s.column[a].f;
+  for (int a = 0; a < 4; ++a) q[a] = c->column[a].f;
   const auto cq = bspline_coefficients(q);
   CubicFd<T> pos = cubic_start(cq, s.h);
   QuadraticFd<T> du{};
   CubicFd<T> dv{};
   if (derivatives_) {
-    for (int a = 0; a < 4; ++a) r[a] = s.slope[a].f;
+    for (int a = 0; a < 4; ++a) r[a] = c->slope[a].f;
     du = derivative_start(cq, s.h);
     dv = cubic_start(bspline_coefficients(r), s.h);
   }
@@ -133,13 +160,7 @@ void FaceEmitter<T>::emit(const FacePlan& plan, Out& out, int row_begin, int row
   std::sort(order_.begin(), order_.end(), [](const PlacedPatch* x, const PlacedPatch* y) {
     return x->i0 < y->i0 || (x->i0 == y->i0 && x->j0 < y->j0);
   });
-  // Never shrunk: growing back would value-initialise kilobytes per state on every face.
   const std::size_t active = order_.size();
-  if (states_.size() < active) states_.resize(active);
-  for (std::size_t k = 0; k < active; ++k) {
-    states_[k].patch = order_[k];
-    states_[k].h = T(1.0 / order_[k]->size);
-  }
   std::size_t point = 0;
   const auto& points = plan.points;
   // Fills lattice positions [cursor, end) of row j from the limit-mask points.
@@ -156,34 +177,51 @@ void FaceEmitter<T>::emit(const FacePlan& plan, Out& out, int row_begin, int row
   by_first_row_.resize(active);
   for (std::size_t k = 0; k < active; ++k) by_first_row_[k] = k;
   std::stable_sort(by_first_row_.begin(), by_first_row_.end(),
-                   [&](std::size_t x, std::size_t y) { return states_[x].patch->j0 < states_[y].patch->j0; });
+                   [&](std::size_t x, std::size_t y) { return order_[x]->j0 < order_[y]->j0; });
+  free_.clear();
+  for (std::size_t slot = 0; slot < states_.size(); ++slot) free_.push_back(slot);
   live_.clear();
   std::size_t joining = 0;
   for (int j = 0; j < row_end; ++j) {
     const bool wanted = j >= row_begin;
-    for (; joining < active && states_[by_first_row_[joining]].patch->j0 == j; ++joining) {
+    for (; joining < active && order_[by_first_row_[joining]]->j0 == j; ++joining) {
       const std::size_t k = by_first_row_[joining];
-      live_.insert(std::upper_bound(live_.begin(), live_.end(), k), k);
+      const Live entry{k, acquire_state()};
+      PatchState& s = states_[entry.slot];
+      s.patch = order_[k];
+      s.h = T(1.0 / s.patch->size);
+      if constexpr (!kRuns<Out>)
+        if (columns_.size() < states_.size()) columns_.resize(states_.size());
+      live_.insert(std::upper_bound(live_.begin(), live_.end(), entry,
+                                    [](const Live& x, const Live& y) { return x.order < y.order; }),
+                   entry);
     }
     int cursor = 0;
-    for (const std::size_t k : live_) {
-      PatchState& s = states_[k];
+    for (const Live& entry : live_) {
+      PatchState& s = states_[entry.slot];
+      ColumnState* c = nullptr;
+      if constexpr (!kRuns<Out>) c = &columns_[entry.slot];
       const PlacedPatch& p = *s.patch;
       if (j == p.j0) {
         if constexpr (kRuns<Out>) start_patch_rows(p.grid.data(), p.size, derivatives_, s.rows);
-        else start_columns(s);
+        else start_columns(s, *c);
       }
       if (wanted && p.i0 + p.size >= cursor) {
         fill_points(j, cursor, p.i0);
-        emit_row(s, j, cursor, out);
+        emit_row(s, c, j, cursor, out);
         cursor = p.i0 + p.size + 1;
       }
       if (j < p.j0 + p.size) {
         if constexpr (kRuns<Out>) step_rows(s.rows, derivatives_);
-        else step_columns(s);
+        else step_columns(*c);
       }
     }
-    std::erase_if(live_, [&](std::size_t k) { return states_[k].patch->j0 + states_[k].patch->size == j; });
+    std::erase_if(live_, [&](const Live& entry) {
+      const PlacedPatch& p = *states_[entry.slot].patch;
+      if (p.j0 + p.size != j) return false;
+      free_.push_back(entry.slot);
+      return true;
+    });
     if (!wanted) continue;
     fill_points(j, cursor, plan.size + 1);
     out.end_row(j);

@@ -129,16 +129,22 @@ std::unique_ptr<LinearFacePlan> LinearFacePlan::tabulate(const LocalMesh& neighb
     }
   }
   const std::vector<double> planned = t.sample_small_patches(raw);
+  // Freed before the rows are gathered: at high depths these arrays are several times the
+  // table, and memory the run has once held stays with it (cli/allocator.cpp).
+  std::vector<double>().swap(raw);
   values = static_cast<int>(planned.size() / t.stride_);
   // One row per distinct value: a control point that several sub-patches share was computed
-  // once by the planner and copied, so its weights are equal to the bit.
-  std::map<std::vector<double>, int> row_of;
-  std::vector<const std::vector<double>*> rows;
+  // once by the planner and copied, so its weights are equal to the bit. Rows are compared in
+  // place, as std::vector's operator< compares them.
+  const auto row_less = [stride = t.stride_](const double* x, const double* y) {
+    return std::lexicographical_compare(x, x + stride, y, y + stride);
+  };
+  std::map<const double*, int, decltype(row_less)> row_of(row_less);
+  std::vector<const double*> rows;
   for (int v = 0; v < values; ++v) {
-    const auto begin = planned.begin() + static_cast<std::ptrdiff_t>(v) * t.stride_;
-    std::vector<double> w(begin, begin + t.stride_);
-    const auto [it, added] = row_of.emplace(std::move(w), static_cast<int>(row_of.size()));
-    if (added) rows.push_back(&it->first);
+    const double* w = planned.data() + static_cast<std::ptrdiff_t>(v) * t.stride_;
+    const auto [it, added] = row_of.emplace(w, static_cast<int>(row_of.size()));
+    if (added) rows.push_back(w);
     t.value_of_.push_back(static_cast<std::uint16_t>(it->second));
   }
   // The rows in blocks of 8 (weights_), and each block's span of nonzero points: a sub-patch
@@ -150,7 +156,7 @@ std::unique_ptr<LinearFacePlan> LinearFacePlan::tabulate(const LocalMesh& neighb
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const std::size_t block = r / 8, half = r % 8 / 4, lane = r % 4;
     for (int p = 0; p < n; ++p) {
-      const double w = (*rows[r])[p];
+      const double w = rows[r][p];
       if (w == 0.0) continue;
       t.weights_[((2 * block + half) * n + p) * 4 + lane] = w;
       t.first_point_[block] = std::min<std::uint16_t>(t.first_point_[block], static_cast<std::uint16_t>(p));
@@ -163,48 +169,25 @@ std::unique_ptr<LinearFacePlan> LinearFacePlan::tabulate(const LocalMesh& neighb
 std::vector<double> LinearFacePlan::sample_small_patches(const std::vector<double>& raw) {
   const std::size_t stride = stride_;
   auto row = [&](int value) { return raw.begin() + static_cast<std::ptrdiff_t>(value * stride); };
-  std::vector<double> out;
   std::vector<Placement> kept;
-  for (std::size_t p = 0; p < patches_.size(); ++p) {
-    if (patches_[p].size <= kMaxSampledPatchSize) continue;
-    kept.push_back(patches_[p]);
-    out.insert(out.end(), row(kRowsPerPatch * static_cast<int>(p)), row(kRowsPerPatch * static_cast<int>(p + 1)));
-  }
-  // Candidate points with their three rows: the planner's mask points first, then the small
-  // patches' lattice points in plan order. Where two give one lattice point (a shared border),
-  // the first is kept, so the choice is fixed by the plan.
+  for (const Placement& pl : patches_)
+    if (pl.size > kMaxSampledPatchSize) kept.push_back(pl);
+  // Candidate points: the planner's mask points first, then the small patches' lattice points
+  // in plan order. Where two give one lattice point (a shared border), the first is kept, so
+  // the choice is fixed by the plan. Rows are made only for the points kept.
   struct Candidate {
     int i, j;
-    std::size_t rows;  // offset in `sampled`
+    int patch;  // -1: mask point `a`; else point (a, b) of that patch
+    int a, b;
   };
   std::vector<Candidate> candidates;
-  std::vector<double> sampled;
-  const int first_point = kRowsPerPatch * static_cast<int>(patches_.size());
-  for (std::size_t k = 0; k < mask_points_.size(); ++k) {
-    candidates.push_back({mask_points_[k].i, mask_points_[k].j, sampled.size()});
-    const int v = first_point + kRowsPerMaskPoint * static_cast<int>(k);
-    sampled.insert(sampled.end(), row(v), row(v + kRowsPerMaskPoint));
-  }
+  for (std::size_t k = 0; k < mask_points_.size(); ++k)
+    candidates.push_back({mask_points_[k].i, mask_points_[k].j, -1, static_cast<int>(k), 0});
   for (std::size_t p = 0; p < patches_.size(); ++p) {
     const Placement& pl = patches_[p];
     if (pl.size > kMaxSampledPatchSize) continue;
     for (int b = 0; b <= pl.size; ++b)
-      for (int a = 0; a <= pl.size; ++a) {
-        // Grid slot 4 j + i holds column i, row j; u runs along i (a), v along j (b).
-        double bu[4], du[4], bv[4], dv[4];
-        bspline_basis(double(a) / pl.size, bu, du);
-        bspline_basis(double(b) / pl.size, bv, dv);
-        candidates.push_back({pl.i0 + a, pl.j0 + b, sampled.size()});
-        const std::size_t at = sampled.size();
-        sampled.resize(at + kRowsPerMaskPoint * stride, 0.0);
-        for (int j = 0; j < 4; ++j)
-          for (int i = 0; i < 4; ++i) {
-            const double w[kRowsPerMaskPoint] = {bu[i] * bv[j], du[i] * bv[j], bu[i] * dv[j]};
-            const auto control = row(kRowsPerPatch * static_cast<int>(p) + 4 * j + i);
-            for (int r = 0; r < kRowsPerMaskPoint; ++r)
-              for (std::size_t c = 0; c < stride; ++c) sampled[at + r * stride + c] += w[r] * control[c];
-          }
-      }
+      for (int a = 0; a <= pl.size; ++a) candidates.push_back({pl.i0 + a, pl.j0 + b, static_cast<int>(p), a, b});
   }
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const Candidate& x, const Candidate& y) { return x.j < y.j || (x.j == y.j && x.i < y.i); });
@@ -215,14 +198,40 @@ std::vector<double> LinearFacePlan::sample_small_patches(const std::vector<doubl
       if (c.i >= pl.i0 && c.i <= pl.i0 + pl.size && c.j >= pl.j0 && c.j <= pl.j0 + pl.size) return true;
     return false;
   };
-  mask_points_.clear();
+  std::vector<Candidate> chosen;
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     const Candidate& c = candidates[k];
     if (k > 0 && candidates[k - 1].i == c.i && candidates[k - 1].j == c.j) continue;
-    if (on_kept_patch(c)) continue;
+    if (!on_kept_patch(c)) chosen.push_back(c);
+  }
+  std::vector<double> out;
+  out.reserve((kRowsPerPatch * kept.size() + kRowsPerMaskPoint * chosen.size()) * stride);
+  for (std::size_t p = 0; p < patches_.size(); ++p)
+    if (patches_[p].size > kMaxSampledPatchSize)
+      out.insert(out.end(), row(kRowsPerPatch * static_cast<int>(p)), row(kRowsPerPatch * static_cast<int>(p + 1)));
+  const int first_point = kRowsPerPatch * static_cast<int>(patches_.size());
+  mask_points_.clear();
+  for (const Candidate& c : chosen) {
     mask_points_.push_back({c.i, c.j});
-    const auto begin = sampled.begin() + static_cast<std::ptrdiff_t>(c.rows);
-    out.insert(out.end(), begin, begin + static_cast<std::ptrdiff_t>(kRowsPerMaskPoint * stride));
+    if (c.patch < 0) {
+      const int v = first_point + kRowsPerMaskPoint * c.a;
+      out.insert(out.end(), row(v), row(v + kRowsPerMaskPoint));
+      continue;
+    }
+    // Grid slot 4 j + i holds column i, row j; u runs along i (a), v along j (b).
+    const Placement& pl = patches_[c.patch];
+    double bu[4], du[4], bv[4], dv[4];
+    bspline_basis(double(c.a) / pl.size, bu, du);
+    bspline_basis(double(c.b) / pl.size, bv, dv);
+    const std::size_t at = out.size();
+    out.resize(at + kRowsPerMaskPoint * stride, 0.0);
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 4; ++i) {
+        const double w[kRowsPerMaskPoint] = {bu[i] * bv[j], du[i] * bv[j], bu[i] * dv[j]};
+        const auto control = row(kRowsPerPatch * c.patch + 4 * j + i);
+        for (int r = 0; r < kRowsPerMaskPoint; ++r)
+          for (std::size_t k = 0; k < stride; ++k) out[at + r * stride + k] += w[r] * control[k];
+      }
   }
   patches_ = std::move(kept);
   return out;
@@ -296,13 +305,22 @@ void FacePlanCache::insert(const Key& key, const std::shared_ptr<const LinearFac
   const std::size_t bytes = (plan ? plan->bytes() : 0) + key.size() * sizeof(int) + sizeof(Entry);
   std::unique_lock lock(mutex_);
   if (entries_.count(key) != 0 || bytes > capacity_) return;
-  // Least recently used first. A table is a function of its key, so one evicted and built
-  // again is the same table: eviction costs time, never bits.
+  // Least recently used first, among the tables that nothing outside the cache holds: a table
+  // a worker keeps for its faces (ExtraordinaryPlans) stays in memory whether the cache keeps it
+  // or not, so evicting it would free nothing and let the tables' total pass the capacity.
+  // A table is a function of its key, so one evicted and built again is the same table:
+  // eviction costs time, never bits.
   while (bytes_ + bytes > capacity_ && !entries_.empty()) {
-    auto oldest = entries_.begin();
-    for (auto it = entries_.begin(); it != entries_.end(); ++it)
-      if (it->second.last_used.load(std::memory_order_relaxed) < oldest->second.last_used.load(std::memory_order_relaxed))
-        oldest = it;
+    auto oldest = entries_.end();
+    for (bool held_too : {false, true}) {
+      for (auto it = entries_.begin(); it != entries_.end(); ++it) {
+        if (!held_too && it->second.plan.use_count() > 1) continue;
+        if (oldest == entries_.end() ||
+            it->second.last_used.load(std::memory_order_relaxed) < oldest->second.last_used.load(std::memory_order_relaxed))
+          oldest = it;
+      }
+      if (oldest != entries_.end()) break;
+    }
     bytes_ -= oldest->second.bytes;
     entries_.erase(oldest);
   }
