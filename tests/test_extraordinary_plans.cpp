@@ -62,7 +62,7 @@ Served compare_paths(const QuadMesh& quads, int depth, std::size_t capacity = Fa
     SCOPED_TRACE(f);
     gatherer.gather(face, neighbourhood, false);
     const bool by_table = cache.plan(neighbourhood, 0, depth, planner, gathered);
-    const bool by_walk = plans.plan(face, walker, scratch, planner, walked);
+    const bool by_walk = plans.plan(face, walker, scratch, planner, walked) == ExtraordinaryPlans::Outcome::kPlanned;
     served.gathered += by_table;
     served.walked += by_walk;
     if (walker.walk_corner_rings(face, rings)) {
@@ -127,6 +127,53 @@ TEST(ExtraordinaryPlans, LeaveNeighbourhoodsThatWrapOntoThemselvesToTheGatheredP
     const Served served = compare_paths(quads, 3);
     EXPECT_GT(served.wrapped, 0u) << "the mesh has faces whose corner rings meet a vertex twice";
   }
+}
+
+TEST(LayoutCounts, CountTheIrregularFacesOfEachSetOfCornerValences) {
+  // The cube's six faces have four corners of valence 3 each; the sphere's regular faces are
+  // not counted, and its faces at the eight valence-3 corners have one each.
+  const QuadMesh cube = make_quad_mesh(load_mesh("data/cube.obj"), BoundaryMode::kEdgeAndCorner);
+  const int threes[4] = {3, 3, 3, 3};
+  EXPECT_EQ(LayoutCounts::of(cube).faces(layout_key(threes)), 6u);
+  const QuadMesh sphere = make_quad_mesh(load_mesh("tests/data/mesh/cube_sphere_20.obj"), BoundaryMode::kEdgeAndCorner);
+  const LayoutCounts counts = LayoutCounts::of(sphere);
+  const int fours[4] = {4, 4, 4, 4};
+  EXPECT_EQ(counts.faces(layout_key(fours)), 0u);
+  std::size_t corner_faces = 0;
+  for (int k = 0; k < 4; ++k) {
+    int valence[4] = {4, 4, 4, 4};
+    valence[k] = 3;
+    corner_faces += counts.faces(layout_key(valence));
+  }
+  EXPECT_EQ(corner_faces, 8u * 3u);
+}
+
+TEST(ExtraordinaryPlans, PlanAfreshTheLayoutsOnTooFewFacesToRepayATable) {
+  // A table costs a planning per three of its points; the car has layouts on a face or two.
+  const QuadMesh quads = make_quad_mesh(load_mesh("tests/data/mesh/catmark_car.obj"), BoundaryMode::kEdgeAndCorner);
+  const LayoutCounts counts = LayoutCounts::of(quads);
+  NeighbourhoodGatherer gatherer(quads), walker(quads);
+  FacePlanner planner(BoundaryMode::kEdgeAndCorner, CreaseMethod::kUniform, kMaxValence);
+  FacePlanCache cache;
+  ExtraordinaryPlans plans(cache, 3, &counts);
+  LocalMesh scratch;
+  FacePlan plan;
+  ControlGrid grid;
+  CornerRings rings;
+  std::size_t afresh = 0, tabulated = 0;
+  for (std::uint32_t f = 0; f < quads.mesh.num_faces(); ++f) {
+    const FaceIndex face(f);
+    if (gatherer.gather_interior_regular(face, grid) || !gatherer.walk_corner_rings(face, rings)) continue;
+    SCOPED_TRACE(f);
+    const int table_points = 2 * ((rings.count - 4) / 2) - 16;
+    const bool rare = counts.faces(layout_key(rings.valence)) < static_cast<std::size_t>((table_points + 2) / 3);
+    const ExtraordinaryPlans::Outcome outcome = plans.plan(face, walker, scratch, planner, plan);
+    EXPECT_EQ(outcome == ExtraordinaryPlans::Outcome::kAfresh, rare);
+    afresh += rare;
+    tabulated += outcome == ExtraordinaryPlans::Outcome::kPlanned;
+  }
+  EXPECT_GT(afresh, 0u);
+  EXPECT_GT(tabulated, 0u);
 }
 
 }  // namespace

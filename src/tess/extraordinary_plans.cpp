@@ -4,13 +4,49 @@
 
 namespace fdtess {
 
-bool ExtraordinaryPlans::plan(FaceIndex face, NeighbourhoodGatherer& gatherer, LocalMesh& scratch,
-                              FacePlanner& planner, FacePlan& out) {
-  if (!gatherer.walk_corner_rings(face, rings_)) return false;
+LayoutCounts LayoutCounts::of(const QuadMesh& quads) {
+  LayoutCounts counts;
+  const SurfaceMesh& m = quads.mesh;
+  std::size_t last = 0;
+  for (const FaceIndex face : m.faces()) {
+    // The corners as walk_corner_rings takes them. Faces the regular fast path takes (its first
+    // test: four regular corners) and faces whose walk stops at a corner are not counted; a
+    // face whose walk would stop further out is, which can only make its layout look commoner.
+    HalfedgeIndex h = quads.first_halfedge[face];
+    int valence[4];
+    bool regular = true, walkable = true;
+    for (int k = 0; k < 4; ++k, h = m.next(h)) {
+      const VertexIndex v = m.source(h);
+      regular = regular && quads.regular_interior_vertex[v.idx()];
+      walkable = walkable && quads.smooth_interior_vertex[v.idx()];
+      valence[k] = walkable ? static_cast<int>(m.degree(v)) : 0;
+    }
+    if (regular || !walkable) continue;
+    const std::uint32_t key = layout_key(valence);
+    if (last >= counts.counts_.size() || counts.counts_[last].first != key) {
+      last = 0;
+      while (last < counts.counts_.size() && counts.counts_[last].first != key) ++last;
+      if (last == counts.counts_.size()) counts.counts_.emplace_back(key, 0);
+    }
+    ++counts.counts_[last].second;
+  }
+  std::sort(counts.counts_.begin(), counts.counts_.end());
+  return counts;
+}
+
+std::size_t LayoutCounts::faces(std::uint32_t key) const {
+  const auto it = std::lower_bound(counts_.begin(), counts_.end(), std::pair<std::uint32_t, std::size_t>{key, 0});
+  return it != counts_.end() && it->first == key ? it->second : 0;
+}
+
+ExtraordinaryPlans::Outcome ExtraordinaryPlans::plan(FaceIndex face, NeighbourhoodGatherer& gatherer, LocalMesh& scratch,
+                                                     FacePlanner& planner, FacePlan& out) {
+  if (!gatherer.walk_corner_rings(face, rings_)) return Outcome::kGathered;
   if (seen_.empty()) seen_.assign(gatherer.mesh().num_vertices(), 0);
   Layout& layout = layout_for(rings_.valence);
   if (!layout.learnt) learn(face, gatherer, scratch, planner, layout);
-  if (!layout.table || !matches(layout)) return false;
+  if (layout.afresh) return Outcome::kAfresh;
+  if (!layout.table || !matches(layout)) return Outcome::kGathered;
   const LinearFacePlan& table = *layout.table;
   x_.assign(table.stride(), 0.0);
   y_.assign(table.stride(), 0.0);
@@ -23,17 +59,24 @@ bool ExtraordinaryPlans::plan(FaceIndex face, NeighbourhoodGatherer& gatherer, L
     z_[p] = q.z();
   }
   table.apply(x_.data(), y_.data(), z_.data(), out);
-  return true;
+  return Outcome::kPlanned;
 }
 
 void ExtraordinaryPlans::learn(FaceIndex face, NeighbourhoodGatherer& gatherer, LocalMesh& scratch,
                                FacePlanner& planner, Layout& layout) {
+  const int faces = (rings_.count - 4) / 2;
+  // The points of such a neighbourhood; tabulate() plans once per three of them.
+  const int table_points = 2 * faces - 16;
+  if (counts_ && counts_->faces(layout_key(rings_.valence)) < static_cast<std::size_t>((table_points + 2) / 3)) {
+    layout.learnt = true;
+    layout.afresh = true;
+    return;
+  }
   gatherer.gather(face, scratch, false);
   const int points = static_cast<int>(scratch.points.size());
-  const int faces = (rings_.count - 4) / 2;
   // A neighbourhood that wraps onto itself (a vertex met by two steps that are distinct in the
   // generic pattern) would teach a pattern no ordinary face has: wait for an ordinary one.
-  if (points != 2 * faces - 16) return;
+  if (points != table_points) return;
   layout.learnt = true;
   std::shared_ptr<const LinearFacePlan> table = cache_.table(scratch, 0, depth_, planner);
   if (!table || held_bytes_ + table->bytes() > cache_.capacity()) return;
@@ -51,8 +94,7 @@ void ExtraordinaryPlans::learn(FaceIndex face, NeighbourhoodGatherer& gatherer, 
 }
 
 ExtraordinaryPlans::Layout& ExtraordinaryPlans::layout_for(const int (&valence)[4]) {
-  std::uint32_t key = 0;
-  for (int k = 0; k < 4; ++k) key = key << 8 | static_cast<std::uint32_t>(valence[k]);
+  const std::uint32_t key = layout_key(valence);
   if (last_ < layouts_.size() && layouts_[last_].first == key) return layouts_[last_].second;
   for (last_ = 0; last_ < layouts_.size(); ++last_)
     if (layouts_[last_].first == key) return layouts_[last_].second;

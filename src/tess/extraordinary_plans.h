@@ -17,6 +17,13 @@
 // The tables a worker refers to stay alive while it does, evicted from the cache or not, so a
 // worker holds at most the cache's capacity of them; the faces of any further four valences
 // take the gathered path (the same table, so the same bits).
+//
+// A table costs one planning per three of its points to build, so it pays only where at least
+// that many faces share it. Given the mesh's LayoutCounts, the faces of rarer four valences are
+// planned afresh, without a table: the OpenSubdiv car has 47 sets of valences, most of them on
+// a few faces, whose tables took more time to build than they saved, and memory that grew with
+// the depth. Which faces those are is a property of the mesh, not of the order of the faces or
+// of the threads, so the output stays the same for any of them.
 #include <cstdint>
 #include <memory>
 #include <utility>
@@ -28,16 +35,41 @@
 
 namespace fdtess {
 
+// Four corner valences in face order, packed: the key of a layout.
+inline std::uint32_t layout_key(const int (&valence)[4]) {
+  std::uint32_t key = 0;
+  for (int k = 0; k < 4; ++k) key = key << 8 | static_cast<std::uint32_t>(valence[k]);
+  return key;
+}
+
+// How many faces of a mesh have each set of four corner valences: the irregular faces whose
+// corners are smooth interior ones, those ExtraordinaryPlans may serve.
+class LayoutCounts {
+ public:
+  static LayoutCounts of(const QuadMesh& quads);
+  std::size_t faces(std::uint32_t key) const;
+
+ private:
+  std::vector<std::pair<std::uint32_t, std::size_t>> counts_;  // sorted by key
+};
+
 class ExtraordinaryPlans {
  public:
-  // Plans at face depth `depth`, through `cache`'s tables (shared by the workers).
-  ExtraordinaryPlans(FacePlanCache& cache, int depth) : cache_(cache), depth_(depth) {}
+  // Plans at face depth `depth`, through `cache`'s tables (shared by the workers). `counts`:
+  // the mesh's, which leave rare layouts without a table; null tabulates every layout.
+  ExtraordinaryPlans(FacePlanCache& cache, int depth, const LayoutCounts* counts = nullptr)
+      : cache_(cache), depth_(depth), counts_(counts) {}
 
+  enum class Outcome {
+    kPlanned,   // `out` holds the face's plan, from its table
+    kGathered,  // left to the gathered path: a table by the whole topology's key, or the planner
+    kAfresh,    // a layout too rare for a table: for the planner alone
+  };
   // Plans `face` into `out` when it is such a face and its table exists, learning the table
-  // and its point order with `gatherer`, `scratch` and `planner` the first time. Returns false,
-  // leaving `out` alone, for every other face.
-  bool plan(FaceIndex face, NeighbourhoodGatherer& gatherer, LocalMesh& scratch, FacePlanner& planner,
-            FacePlan& out);
+  // and its point order with `gatherer`, `scratch` and `planner` the first time. Leaves `out`
+  // alone for every other face.
+  Outcome plan(FaceIndex face, NeighbourhoodGatherer& gatherer, LocalMesh& scratch, FacePlanner& planner,
+               FacePlan& out);
 
   // Bytes of the tables this one refers to: at most the cache's capacity.
   std::size_t held_bytes() const { return held_bytes_; }
@@ -45,6 +77,7 @@ class ExtraordinaryPlans {
  private:
   struct Layout {
     bool learnt = false;
+    bool afresh = false;                           // too rare for a table (LayoutCounts)
     std::shared_ptr<const LinearFacePlan> table;  // null: such faces take the gathered path
     std::vector<std::uint16_t> first_step;         // per table point, the walk step meeting it first
     std::vector<std::pair<std::uint16_t, std::uint16_t>> repeats;  // (step, point) met again
@@ -57,6 +90,7 @@ class ExtraordinaryPlans {
 
   FacePlanCache& cache_;
   int depth_;
+  const LayoutCounts* counts_;
   std::size_t held_bytes_ = 0;  // of the tables the layouts refer to
   CornerRings rings_;
   // By the four valences, packed; a mesh has few distinct ones, so a short list searched in

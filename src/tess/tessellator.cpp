@@ -252,6 +252,7 @@ void Tessellator::build(const ControlMesh& control, ControlMesh* owner) {
   if (max_valence_ > kMaxValence)
     throw InputError(control.soup.source, "", "a vertex has " + std::to_string(max_valence_) +
                      " edges; at most " + std::to_string(kMaxValence) + " are supported");
+  if (options.plan_cache_bytes > 0) layout_counts_ = std::make_shared<const LayoutCounts>(LayoutCounts::of(quads_));
   if (uv) set_up_uvs(control.soup, std::move(*uv));
 }
 
@@ -281,7 +282,7 @@ const QuadMesh& Tessellator::welding_mesh() const {
 
 struct TessellationWorker::State {
   State(const Tessellator& t, const TessellationOptions& o, int max_valence, const QuadMesh& quads)
-      : gatherer(quads), planner(o.boundary, t.crease_method_, max_valence), extraordinary(*t.plan_cache_, t.face_depth_),
+      : gatherer(quads), planner(o.boundary, t.crease_method_, max_valence), extraordinary(*t.plan_cache_, t.face_depth_, t.layout_counts_.get()),
         emitter(o.normals), whole_patch(o.normals), lattice(o.normals), normals(o.normals) {
     neighbourhood.reserve(neighbourhood_quads(max_valence), neighbourhood_points(max_valence));
   }
@@ -329,9 +330,11 @@ void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin
       st.plan.size = tess_.lattice_size();
       st.plan.points.clear();
       st.plan.patches.assign(1, PlacedPatch{0, 0, st.plan.size, st.fast_grid});
-    } else if (!st.extraordinary.plan(face, st.gatherer, st.neighbourhood, st.planner, st.plan)) {
+    } else if (const auto served = st.extraordinary.plan(face, st.gatherer, st.neighbourhood, st.planner, st.plan);
+               served != ExtraordinaryPlans::Outcome::kPlanned) {
       const int quad = st.gatherer.gather(face, st.neighbourhood, false);
-      const bool tabulated = tess_.plan_cache_->plan(st.neighbourhood, quad, tess_.face_depth_, st.planner, st.plan);
+      const bool tabulated = served == ExtraordinaryPlans::Outcome::kGathered &&
+                             tess_.plan_cache_->plan(st.neighbourhood, quad, tess_.face_depth_, st.planner, st.plan);
       if (!tabulated) {
         st.neighbourhood.link();
         if (!st.planner.plan(st.neighbourhood, quad, tess_.face_depth_, st.plan))

@@ -18,6 +18,7 @@
 namespace fdtess {
 
 class FacePlanCache;
+class LayoutCounts;
 struct UvMesh;
 
 struct TessellationOptions {
@@ -100,6 +101,9 @@ class Tessellator {
   // Shared by the run's workers (it locks); a shared_ptr, whose deleter is fixed where the
   // cache is made, so this header needs only its name.
   std::shared_ptr<FacePlanCache> plan_cache_;
+  // The faces per set of corner valences, which leave the rare ones without a table
+  // (extraordinary_plans.h); null with the tables off.
+  std::shared_ptr<const LayoutCounts> layout_counts_;
 };
 
 // The per-thread state of a tessellation: reusable buffers reserved for the mesh's largest
