@@ -12,16 +12,20 @@ LayoutCounts LayoutCounts::of(const QuadMesh& quads) {
     // The corners as walk_corner_rings takes them. Faces the regular fast path takes (its first
     // test: four regular corners) and faces whose walk stops at a corner are not counted; a
     // face whose walk would stop further out is, which can only make its layout look commoner.
-    HalfedgeIndex h = quads.first_halfedge[face];
+    const HalfedgeIndex first = quads.first_halfedge[face];
+    bool regular = true;
+    HalfedgeIndex h = first;
+    for (int k = 0; k < 4; ++k, h = m.next(h)) regular = regular && quads.regular_interior_vertex[m.source(h).idx()];
+    if (regular) continue;
     int valence[4];
-    bool regular = true, walkable = true;
-    for (int k = 0; k < 4; ++k, h = m.next(h)) {
+    bool walkable = true;
+    h = first;
+    for (int k = 0; k < 4 && walkable; ++k, h = m.next(h)) {
       const VertexIndex v = m.source(h);
-      regular = regular && quads.regular_interior_vertex[v.idx()];
-      walkable = walkable && quads.smooth_interior_vertex[v.idx()];
-      valence[k] = walkable ? static_cast<int>(m.degree(v)) : 0;
+      walkable = quads.smooth_interior_vertex[v.idx()];
+      valence[k] = static_cast<int>(m.degree(v));
     }
-    if (regular || !walkable) continue;
+    if (!walkable) continue;
     const std::uint32_t key = layout_key(valence);
     if (last >= counts.counts_.size() || counts.counts_[last].first != key) {
       last = 0;
