@@ -43,8 +43,8 @@ std::size_t LayoutCounts::faces(std::uint32_t key) const {
   return it != counts_.end() && it->first == key ? it->second : 0;
 }
 
-ExtraordinaryPlans::Outcome ExtraordinaryPlans::plan(FaceIndex face, NeighbourhoodGatherer& gatherer, LocalMesh& scratch,
-                                                     FacePlanner& planner, FacePlan& out) {
+ExtraordinaryPlans::Outcome ExtraordinaryPlans::plan(FaceIndex face, NeighbourhoodGatherer& gatherer,
+                                                     LocalMesh& scratch, FacePlanner& planner, FacePlan& out) {
   if (!gatherer.walk_corner_rings(face, rings_)) return Outcome::kGathered;
   if (seen_.empty()) seen_.assign(gatherer.mesh().num_vertices(), 0);
   Layout& layout = layout_for(rings_.valence);

@@ -311,13 +311,12 @@ void FacePlanCache::insert(const Key& key, const std::shared_ptr<const LinearFac
   // A table is a function of its key, so one evicted and built again is the same table:
   // eviction costs time, never bits.
   while (bytes_ + bytes > capacity_ && !entries_.empty()) {
+    auto used = [](const auto& it) { return it->second.last_used.load(std::memory_order_relaxed); };
     auto oldest = entries_.end();
     for (bool held_too : {false, true}) {
       for (auto it = entries_.begin(); it != entries_.end(); ++it) {
         if (!held_too && it->second.plan.use_count() > 1) continue;
-        if (oldest == entries_.end() ||
-            it->second.last_used.load(std::memory_order_relaxed) < oldest->second.last_used.load(std::memory_order_relaxed))
-          oldest = it;
+        if (oldest == entries_.end() || used(it) < used(oldest)) oldest = it;
       }
       if (oldest != entries_.end()) break;
     }

@@ -282,8 +282,13 @@ const QuadMesh& Tessellator::welding_mesh() const {
 
 struct TessellationWorker::State {
   State(const Tessellator& t, const TessellationOptions& o, int max_valence, const QuadMesh& quads)
-      : gatherer(quads), planner(o.boundary, t.crease_method_, max_valence), extraordinary(*t.plan_cache_, t.face_depth_, t.layout_counts_.get()),
-        emitter(o.normals), whole_patch(o.normals), lattice(o.normals), normals(o.normals) {
+      : gatherer(quads),
+        planner(o.boundary, t.crease_method_, max_valence),
+        extraordinary(*t.plan_cache_, t.face_depth_, t.layout_counts_.get()),
+        emitter(o.normals),
+        whole_patch(o.normals),
+        lattice(o.normals),
+        normals(o.normals) {
     neighbourhood.reserve(neighbourhood_quads(max_valence), neighbourhood_points(max_valence));
   }
   // Texture coordinates and seam values, for a tessellator that has UVs.
