@@ -243,10 +243,16 @@ FDTESS_INLINE void add_lanes(Lane4* a, const Lane4* b, int count) {
     save(a[k], x);
   }
 }
-}  // namespace
 
-__attribute__((target_clones("avx2", "default")))
-void step_rows(RowStarts& rows, bool tangents) {
+FDTESS_INLINE void copy_lanes(Lane4* to, const Lane4* from, int count) {
+  for (int k = 0; k < count; ++k) {
+    V4 x;
+    load(x, from[k]);
+    save(to[k], x);
+  }
+}
+
+FDTESS_INLINE void step_lanes(RowStarts& rows, bool tangents) {
   for (int k = 0; k < 3; ++k) {
     RowDifferences& a = rows.d[k];
     const RowDifferences& b = rows.d[k + 1];
@@ -255,6 +261,20 @@ void step_rows(RowStarts& rows, bool tangents) {
     add_lanes(a.du, b.du, 3);
     if (k < 2) add_lanes(a.dv, b.dv, 4);  // d[3].dv is zero: the slopes in v are quadratic
   }
+}
+}  // namespace
+
+__attribute__((target_clones("avx2", "default")))
+void step_rows(RowStarts& rows, bool tangents) {
+  step_lanes(rows, tangents);
+}
+
+__attribute__((target_clones("avx2", "default")))
+void copy_and_step_rows(RowStarts& rows, bool tangents, RowDifferences& current) {
+  copy_lanes(current.position, rows.d[0].position, 4);
+  copy_lanes(current.du, rows.d[0].du, 3);
+  copy_lanes(current.dv, rows.d[0].dv, 4);
+  step_lanes(rows, tangents);
 }
 
 __attribute__((target_clones("avx2", "default")))

@@ -46,6 +46,10 @@ void start_patch_rows(const Vec3r* grid, int size, bool tangents, RowStarts& row
 // (only the positions when `tangents` is false). d[3].dv must be zero, as start_patch_rows
 // leaves it (a bicubic's slope in v is quadratic in v), and is not added.
 void step_rows(RowStarts& rows, bool tangents);
+// The same, having first copied the current row's differences, rows.d[0], to `current`: a row
+// the four-row kernel will run. The copy goes in the step's vector width (a copy compiled
+// outside the AVX2 clone moves 16 bytes at a time: 56 instructions a row).
+void copy_and_step_rows(RowStarts& rows, bool tangents, RowDifferences& current);
 
 // fd_row writes each position and normal as one 32-byte store whose last 8 bytes fall on the
 // next element, so its outputs need this many Vec3r of room after the last sample.

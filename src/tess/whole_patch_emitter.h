@@ -68,15 +68,17 @@ void WholePatchEmitter::emit(const PlacedPatch& patch, int row_begin, int row_en
   start_patch_rows(patch.grid.data(), n, normals_, starts_);
   int held = 0, first_held = row_begin;
   for (int j = 0; j < row_end; ++j) {
-    if (j >= row_begin) {
-      copy_row(starts_.d[0], rows_[held++]);
-      if (held == 4) {
-        flush(first_held, held, n + 1, out);
-        held = 0;
-        first_held = j + 1;
-      }
+    if (j < row_begin) {
+      if (j < n) step_rows(starts_, normals_);
+      continue;
     }
-    if (j < n) step_rows(starts_, normals_);
+    if (j < n) copy_and_step_rows(starts_, normals_, rows_[held++]);
+    else copy_row(starts_.d[0], rows_[held++]);
+    if (held == 4) {
+      flush(first_held, held, n + 1, out);
+      held = 0;
+      first_held = j + 1;
+    }
   }
   flush(first_held, held, n + 1, out);
 }
