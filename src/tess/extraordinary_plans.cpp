@@ -5,36 +5,29 @@
 namespace fdtess {
 
 LayoutCounts LayoutCounts::of(const QuadMesh& quads) {
-  LayoutCounts counts;
   const SurfaceMesh& m = quads.mesh;
-  std::size_t last = 0;
+  std::vector<std::uint32_t> keys;
   for (const FaceIndex face : m.faces()) {
-    // The corners as walk_corner_rings takes them. Faces the regular fast path takes (its first
-    // test: four regular corners) and faces whose walk stops at a corner are not counted; a
-    // face whose walk would stop further out is, which can only make its layout look commoner.
-    const HalfedgeIndex first = quads.first_halfedge[face];
-    bool regular = true;
-    HalfedgeIndex h = first;
-    for (int k = 0; k < 4; ++k, h = m.next(h)) regular = regular && quads.regular_interior_vertex[m.source(h).idx()];
-    if (regular) continue;
+    // The corners as walk_corner_rings takes them. Faces the regular fast path takes and faces
+    // whose walk stops at a corner are not counted; a face whose walk would stop further out
+    // is, which can only make its layout look commoner.
+    if (has_regular_interior_corners(quads, face)) continue;
     int valence[4];
     bool walkable = true;
-    h = first;
+    HalfedgeIndex h = quads.first_halfedge[face];
     for (int k = 0; k < 4 && walkable; ++k, h = m.next(h)) {
       const VertexIndex v = m.source(h);
       walkable = quads.smooth_interior_vertex[v.idx()];
       valence[k] = static_cast<int>(m.degree(v));
     }
-    if (!walkable) continue;
-    const std::uint32_t key = layout_key(valence);
-    if (last >= counts.counts_.size() || counts.counts_[last].first != key) {
-      last = 0;
-      while (last < counts.counts_.size() && counts.counts_[last].first != key) ++last;
-      if (last == counts.counts_.size()) counts.counts_.emplace_back(key, 0);
-    }
-    ++counts.counts_[last].second;
+    if (walkable) keys.push_back(layout_key(valence));
   }
-  std::sort(counts.counts_.begin(), counts.counts_.end());
+  std::sort(keys.begin(), keys.end());
+  LayoutCounts counts;
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    if (k == 0 || keys[k] != keys[k - 1]) counts.counts_.emplace_back(keys[k], 0);
+    ++counts.counts_.back().second;
+  }
   return counts;
 }
 

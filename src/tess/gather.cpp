@@ -43,12 +43,11 @@ bool NeighbourhoodGatherer::gather_interior_regular(FaceIndex face, ControlGrid&
     s = static_cast<std::uint32_t>(v.idx());
     return true;
   };
+  // The corners' flags first. Creases leave the B-spline rules; an interior corner has a face
+  // on both sides of every edge at it, so the rings below need no test for the boundary, and 4
+  // faces, so each ring closes after 4.
+  if (!has_regular_interior_corners(quads_, face)) return false;
   HalfedgeIndex out_edge = quads_.first_halfedge[face];
-  // The corners' flags first, which settle most irregular faces before any walk. Creases leave
-  // the B-spline rules; an interior corner has a face on both sides of every edge at it, so
-  // the rings below need no test for the boundary, and 4 faces, so each ring closes after 4.
-  for (int k = 0; k < 4; ++k, out_edge = m.next(out_edge))
-    if (!quads_.regular_interior_vertex[m.source(out_edge).idx()]) return false;
   for (int k = 0; k < 4; ++k, out_edge = m.next(out_edge)) {
     HalfedgeIndex o = out_edge;
     for (int i = 0; i < 4; ++i) {

@@ -22,6 +22,17 @@ struct CornerRings {
   std::array<std::uint32_t, 4 + 8 * kMaxValence> vertices;
 };
 
+// Whether the four corners of `face` are regular interior vertices
+// (QuadMesh::regular_interior_vertex): gather_interior_regular's first test, which settles most
+// irregular faces before any walk.
+inline bool has_regular_interior_corners(const QuadMesh& quads, FaceIndex face) {
+  const SurfaceMesh& m = quads.mesh;
+  HalfedgeIndex h = quads.first_halfedge[face];
+  for (int k = 0; k < 4; ++k, h = m.next(h))
+    if (!quads.regular_interior_vertex[m.source(h).idx()]) return false;
+  return true;
+}
+
 class NeighbourhoodGatherer {
  public:
   explicit NeighbourhoodGatherer(const QuadMesh& quads) : quads_(quads) {}

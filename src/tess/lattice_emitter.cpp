@@ -71,10 +71,9 @@ void LatticeEmitter::place_patch(const PlacedPatch& patch, int row_begin, int ro
       flush_group(patch, j - held, held, held_start);
       held = 0;
     }
-    const bool more_rows = j < patch.j0 + n;
     if (count >= kMinGroupedRun) {
-      if (more_rows) copy_and_step_rows(starts_, normals_, group_[held++]);
-      else copy_row(starts_.d[0], group_[held++]);
+      // Stepped past the patch's last row too: harmless, starts_ is set up afresh per patch.
+      copy_and_step_rows(starts_, normals_, group_[held++]);
       held_start = start;
       if (held == 4) {
         flush_group(patch, j - 3, held, start);
@@ -87,7 +86,7 @@ void LatticeEmitter::place_patch(const PlacedPatch& patch, int row_begin, int ro
       fd_row(starts_.d[0], start - i0, count, position_row(j) + start, normals_ ? normal_row(j) + start : nullptr);
       unit_[j] = false;
     }
-    if (more_rows) step_rows(starts_, normals_);
+    if (j < patch.j0 + n) step_rows(starts_, normals_);
   }
   flush_group(patch, last + 1 - held, held, held_start);
 }

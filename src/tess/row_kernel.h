@@ -47,8 +47,10 @@ void start_patch_rows(const Vec3r* grid, int size, bool tangents, RowStarts& row
 // leaves it (a bicubic's slope in v is quadratic in v), and is not added.
 void step_rows(RowStarts& rows, bool tangents);
 // The same, having first copied the current row's differences, rows.d[0], to `current`: a row
-// the four-row kernel will run. The copy goes in the step's vector width (a copy compiled
-// outside the AVX2 clone moves 16 bytes at a time: 56 instructions a row).
+// the four-row kernel will run. The copy goes lane by lane in the step's vector width: a plain
+// assignment compiles to `rep movsq`, whose start-up cost, once per row, was half of run_rows'
+// own time (perf annotate), and lane copies compiled outside the AVX2 clone move 16 bytes at a
+// time (56 instructions a row).
 void copy_and_step_rows(RowStarts& rows, bool tangents, RowDifferences& current);
 
 // fd_row writes each position and normal as one 32-byte store whose last 8 bytes fall on the

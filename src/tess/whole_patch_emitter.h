@@ -16,18 +16,6 @@
 
 namespace fdtess {
 
-// to = from, member by member: 32-byte moves of the aligned lanes. The plain assignment
-// compiles to `rep movsq`, whose start-up cost, once per row, was half of run_rows' own time
-// (perf annotate).
-inline void copy_row(const RowDifferences& from, RowDifferences& to) {
-#pragma GCC unroll 4
-  for (int k = 0; k < 4; ++k) to.position[k] = from.position[k];
-#pragma GCC unroll 3
-  for (int k = 0; k < 3; ++k) to.du[k] = from.du[k];
-#pragma GCC unroll 4
-  for (int k = 0; k < 4; ++k) to.dv[k] = from.dv[k];
-}
-
 class WholePatchEmitter {
  public:
   static constexpr int kMaxSamples = 1025;
@@ -72,8 +60,8 @@ void WholePatchEmitter::emit(const PlacedPatch& patch, int row_begin, int row_en
       if (j < n) step_rows(starts_, normals_);
       continue;
     }
-    if (j < n) copy_and_step_rows(starts_, normals_, rows_[held++]);
-    else copy_row(starts_.d[0], rows_[held++]);
+    // On the last row the step is wasted, but harmless: starts_ is set up afresh per patch.
+    copy_and_step_rows(starts_, normals_, rows_[held++]);
     if (held == 4) {
       flush(first_held, held, n + 1, out);
       held = 0;
