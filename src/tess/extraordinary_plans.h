@@ -20,9 +20,9 @@
 //
 // A table costs one planning per three of its points to build, so it pays only where at least
 // that many faces share it. Given the mesh's LayoutCounts, the faces of rarer four valences are
-// planned afresh, without a table: the OpenSubdiv car has 47 sets of valences, most of them on
-// a few faces, whose tables took more time to build than they saved, and memory that grew with
-// the depth. Which faces those are is a property of the mesh, not of the order of the faces or
+// planned afresh, without a table: the OpenSubdiv car built 47 tables at depth 2, most for
+// sets of valences on one or two faces, which took more time to build than they saved, and
+// memory that grew with the depth. Which faces those are is a property of the mesh, not of the order of the faces or
 // of the threads, so the output stays the same for any of them.
 #include <cstdint>
 #include <memory>
