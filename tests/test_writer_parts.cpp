@@ -576,10 +576,10 @@ TEST(OutputFile, AskForAPipeAsLargeAsItsBuffer) {
   std::ifstream max_size("/proc/sys/fs/pipe-max-size");
   std::size_t allowed = 0;
   max_size >> allowed;
-  EXPECT_LT(before, static_cast<int>(OutputFile::kBufferBytes)) << "the default pipe is smaller";
-  // Without the privilege to pass the system's limit, a limit below the buffer leaves the pipe.
-  const bool may = allowed >= OutputFile::kBufferBytes || ::geteuid() == 0;
-  EXPECT_EQ(after, may ? static_cast<int>(OutputFile::kBufferBytes) : before);
+  EXPECT_LT(before, static_cast<int>(OutputFile::kPipeBytes)) << "the default pipe is smaller";
+  // Without the privilege to pass the system's limit, a limit below the size leaves the pipe.
+  const bool may = allowed >= OutputFile::kPipeBytes || ::geteuid() == 0;
+  EXPECT_EQ(after, may ? static_cast<int>(OutputFile::kPipeBytes) : before);
 }
 
 TEST(Base64Stream, EncodesExtendedBytesAsIfTheyWereWritten) {

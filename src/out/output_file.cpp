@@ -52,7 +52,7 @@ OutputFile::OutputFile(const std::string& path) : path_(path) {
   if (path == "-") {
     name_ = "<stdout>";
     fd_ = STDOUT_FILENO;
-    enlarge_pipe(fd_, kBufferBytes);
+    enlarge_pipe(fd_, kPipeBytes);
     return;
   }
   name_ = path;
@@ -69,7 +69,7 @@ OutputFile::OutputFile(const std::string& path) : path_(path) {
     fd_ = ::open(path.c_str(), O_WRONLY | O_CLOEXEC | (S_ISREG(st.st_mode) ? O_TRUNC : 0));
     if (fd_ < 0) fail("cannot open", errno);
     owns_fd_ = true;
-    enlarge_pipe(fd_, kBufferBytes);
+    enlarge_pipe(fd_, kPipeBytes);
     return;
   }
   if (dev) throw OutputError(name_ + ": will not create a file in /dev");

@@ -33,8 +33,13 @@ void ignore_sigpipe();
 
 class OutputFile {
  public:
-  // Buffer size: large enough that write(2) calls cost nothing next to evaluation.
-  static constexpr std::size_t kBufferBytes = std::size_t{1} << 20;
+  // Buffer size: large enough that write(2) calls cost nothing next to evaluation, and small
+  // next to the rest of a run's memory, since every run that writes more than this touches all
+  // of it (docs/PERFORMANCE.md measured 1 MiB against this).
+  static constexpr std::size_t kBufferBytes = std::size_t{1} << 18;
+  // A pipe the output goes into is enlarged to this (kernel memory, not the process's), so
+  // that a reader that lags by a few buffers does not stall the writer.
+  static constexpr std::size_t kPipeBytes = std::size_t{1} << 20;
   // write() hands blocks of at least this many bytes to write(2) without copying them.
   static constexpr std::size_t kDirectBytes = std::size_t{1} << 16;
 
