@@ -134,9 +134,10 @@ int owner_size(const FacePlan& plan, int i, int j) {
 double distance(const Vec3r& a, const Vec3r& b) { return std::sqrt(dot(a - b, a - b)); }
 
 TEST(LatticeEmitter, GivesFaceEmittersSamplesForEveryBand) {
-  // Bit for bit from the points and the forward-differenced patches; to rounding from the
-  // patches of at most kMaxEvaluatedPatchSize quads a side, which are evaluated at their
-  // points instead; and in every band of rows, the bits of the whole face.
+  // Bit for bit from the points, the forward-differenced patches and the patches of at most
+  // kMaxStatelessPatchSize quads a side, which both emitters evaluate; to rounding from the
+  // larger patches of at most kMaxEvaluatedPatchSize, which only the lattice buffer evaluates;
+  // and in every band of rows, the bits of the whole face.
   std::mt19937 rng(21);
   for (const int size : {2, 4, 8, 16, 32}) {
     FacePlan plan = two_corner_plan(size, rng);
@@ -154,12 +155,14 @@ TEST(LatticeEmitter, GivesFaceEmittersSamplesForEveryBand) {
       LatticeEmitter emitter(with_normals);
       RowRecorder whole(size);
       emitter.emit(plan, 0, size + 1, whole);
-      int mismatches = 0, evaluated = 0;
+      int mismatches = 0, evaluated = 0, both_evaluated = 0;
       double position_error = 0, normal_error = 0;
       for (int j = 0; j <= size; ++j)
         for (int i = 0; i <= size; ++i) {
           const int k = j * (size + 1) + i;
-          if (owner_size(plan, i, j) > kMaxEvaluatedPatchSize || owner_size(plan, i, j) == 0) {
+          const int owner = owner_size(plan, i, j);
+          if (owner <= kMaxStatelessPatchSize || owner > kMaxEvaluatedPatchSize) {
+            both_evaluated += owner > 0 && owner <= kMaxStatelessPatchSize;
             mismatches += !same_bits(whole.positions[k], reference.positions[k]);
             if (with_normals) mismatches += !same_bits(whole.normals[k], reference.normals[k]);
             continue;
@@ -169,7 +172,10 @@ TEST(LatticeEmitter, GivesFaceEmittersSamplesForEveryBand) {
           if (with_normals) normal_error = std::max(normal_error, distance(whole.normals[k], reference.normals[k]));
         }
       EXPECT_EQ(mismatches, 0) << "size " << size << (with_normals ? "" : ", no normals");
-      EXPECT_GT(evaluated, 0) << "size " << size;
+      EXPECT_GT(both_evaluated, 0) << "size " << size << ": no lattice point is a patch's that both evaluate";
+      if (size >= 8) {
+        EXPECT_GT(evaluated, 0) << "size " << size << ": no patch of 4 quads a side";
+      }
       EXPECT_LE(position_error, 1e-12) << "size " << size;  // control points of size 10
       EXPECT_LE(normal_error, 1e-12) << "size " << size;
       const int step = size > 8 ? 5 : 1;

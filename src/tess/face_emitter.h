@@ -8,6 +8,8 @@
 // Templated on the scalar (see forward_difference.h); `Out` receives every sample once:
 //   out.sample(i, j, position, du, dv)   (du, dv: tangents; zero when derivatives are off)
 //   out.point(i, j, const LimitSample&)  (a lattice point evaluated by limit masks)
+//   out.points(i, j, positions, normals, count) (optional: samples i .. i+count-1 of row j,
+//                                         normals null when derivatives are off)
 //   out.end_row(j)
 // In double, an `Out` that also has
 //   out.run(i, j, const RowDifferences& d, skip, count)
@@ -17,6 +19,12 @@
 // along u are linear in the four column points, so they are cubics in v too, and stepping them
 // (RowStarts) replaces the per-row set-up, which dominates the small patches near an
 // extraordinary vertex. The samples agree with the per-sample path to rounding, not to the bit.
+//
+// In double, sub-patches (not a whole-face patch) of at most kMaxStatelessPatchSize quads a
+// side are not differenced: each row they cross is evaluated from the B-spline basis
+// (small_patch.h) and handed over as points, the bits the face's lattice buffer
+// (lattice_emitter.h) gives them. They hold no state: along a semi-sharp crease a row crosses
+// hundreds of them at high depths, and a differenced patch's state is over a kilobyte.
 #include <algorithm>
 #include <stdexcept>
 #include <type_traits>
@@ -25,8 +33,13 @@
 #include "tess/face_plan.h"
 #include "tess/forward_difference.h"
 #include "tess/row_kernel.h"
+#include "tess/small_patch.h"
 
 namespace fdtess {
+
+// Evaluated row by row, a patch of 4 quads a side took more instructions than its forward
+// differences (the Duck at depth 7, the OpenSubdiv car at depth 6); of 1 or 2, fewer.
+inline constexpr int kMaxStatelessPatchSize = 2;
 
 template <class T>
 class FaceEmitter {
@@ -66,14 +79,23 @@ class FaceEmitter {
   void step_columns(ColumnState& c) const;
   template <class Out>
   void emit_row(const PatchState& s, const ColumnState* c, int j, int first_i, Out& out) const;  // c: null for runs
+  // Row j of an evaluated patch, from lattice position first_i on.
+  template <class Out>
+  void emit_evaluated_row(const PlacedPatch& p, int j, int first_i, Out& out) const;
+  // A whole-face patch stays differenced, as WholePatchEmitter differences it.
+  static bool evaluated(const PlacedPatch& p, int face_size) {
+    return std::is_same_v<T, double> && p.size <= kMaxStatelessPatchSize && p.size < face_size;
+  }
 
   // A patch's state lives only while rows cross it, in a slot of states_ reused after it
   // leaves: a face along a semi-sharp crease has hundreds of sub-patches at high depths, but a
-  // row crosses a few dozen, and a state is over a kilobyte.
+  // row crosses far fewer of those that are differenced, and a state is over a kilobyte.
   struct Live {
-    std::size_t order;  // the patch's place in order_
-    std::size_t slot;   // its state in states_
+    const PlacedPatch* patch;
+    std::size_t order;  // its place in order_
+    std::size_t slot;   // its state in states_; kNoState for an evaluated patch
   };
+  static constexpr std::size_t kNoState = SIZE_MAX;
   std::size_t acquire_state();
 
   bool derivatives_;
@@ -152,6 +174,28 @@ void FaceEmitter<T>::emit_row(const PatchState& s, const ColumnState* c, int j, 
 
 template <class T>
 template <class Out>
+void FaceEmitter<T>::emit_evaluated_row(const PlacedPatch& p, int j, int first_i, Out& out) const {
+  const int n = p.size, r = j - p.j0;
+  int skip[kMaxStatelessPatchSize + 1] = {};
+  skip[r] = std::max(first_i - p.i0, 0);
+  if (skip[r] > n) return;
+  Vec3r positions[kMaxStatelessPatchSize + 1 + kRowKernelSlack], normals[kMaxStatelessPatchSize + 1 + kRowKernelSlack];
+  // Stride 0: the one row r lands at the start of the arrays.
+  sample_patch_rows(p.grid.data(), n, r, r, skip, positions, derivatives_ ? normals : nullptr, 0);
+  if constexpr (requires { out.points(0, 0, positions, normals, 0); }) {
+    out.points(p.i0 + skip[r], j, positions + skip[r], derivatives_ ? normals + skip[r] : nullptr, n + 1 - skip[r]);
+    return;
+  }
+  LimitSample sample;
+  for (int i = skip[r]; i <= n; ++i) {
+    sample.position = positions[i];
+    if (derivatives_) sample.normal = normals[i];
+    out.point(p.i0 + i, j, sample);
+  }
+}
+
+template <class T>
+template <class Out>
 void FaceEmitter<T>::emit(const FacePlan& plan, Out& out, int row_begin, int row_end) {
   if (row_end < 0) row_end = plan.size + 1;
   // Sorted as pointers: a PatchState is over a kilobyte, too big to move around in a sort.
@@ -186,22 +230,32 @@ void FaceEmitter<T>::emit(const FacePlan& plan, Out& out, int row_begin, int row
     const bool wanted = j >= row_begin;
     for (; joining < active && order_[by_first_row_[joining]]->j0 == j; ++joining) {
       const std::size_t k = by_first_row_[joining];
-      const Live entry{k, acquire_state()};
-      PatchState& s = states_[entry.slot];
-      s.patch = order_[k];
-      s.h = T(1.0 / s.patch->size);
-      if constexpr (!kRuns<Out>)
-        if (columns_.size() < states_.size()) columns_.resize(states_.size());
+      const Live entry{order_[k], k, evaluated(*order_[k], plan.size) ? kNoState : acquire_state()};
+      if (entry.slot != kNoState) {
+        PatchState& s = states_[entry.slot];
+        s.patch = order_[k];
+        s.h = T(1.0 / s.patch->size);
+        if constexpr (!kRuns<Out>)
+          if (columns_.size() < states_.size()) columns_.resize(states_.size());
+      }
       live_.insert(std::upper_bound(live_.begin(), live_.end(), entry,
                                     [](const Live& x, const Live& y) { return x.order < y.order; }),
                    entry);
     }
     int cursor = 0;
     for (const Live& entry : live_) {
+      const PlacedPatch& p = *entry.patch;
+      if (entry.slot == kNoState) {
+        if (wanted && p.i0 + p.size >= cursor) {
+          fill_points(j, cursor, p.i0);
+          emit_evaluated_row(p, j, cursor, out);
+          cursor = p.i0 + p.size + 1;
+        }
+        continue;
+      }
       PatchState& s = states_[entry.slot];
       ColumnState* c = nullptr;
       if constexpr (!kRuns<Out>) c = &columns_[entry.slot];
-      const PlacedPatch& p = *s.patch;
       if (j == p.j0) {
         if constexpr (kRuns<Out>) start_patch_rows(p.grid.data(), p.size, derivatives_, s.rows);
         else start_columns(s, *c);
@@ -217,9 +271,9 @@ void FaceEmitter<T>::emit(const FacePlan& plan, Out& out, int row_begin, int row
       }
     }
     std::erase_if(live_, [&](const Live& entry) {
-      const PlacedPatch& p = *states_[entry.slot].patch;
+      const PlacedPatch& p = *entry.patch;
       if (p.j0 + p.size != j) return false;
-      free_.push_back(entry.slot);
+      if (entry.slot != kNoState) free_.push_back(entry.slot);
       return true;
     });
     if (!wanted) continue;

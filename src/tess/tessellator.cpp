@@ -49,6 +49,10 @@ class SpanBuffer {
     push(i, j, p, normals_ ? normalized(cross(du, dv)) : Vec3r{});
   }
   void point(int i, int j, const LimitSample& s) { push(i, j, s.position, s.normal); }
+  // Samples i .. i+count-1 of row j, evaluated (normals null: none).
+  void points(int i, int j, const Vec3r* positions, const Vec3r* normals, int count) {
+    for (int k = 0; k < count; ++k) push(i + k, j, positions[k], normals ? normals[k] : Vec3r{});
+  }
   // Samples i .. i+count-1 of row j, forward-differenced straight into the span's arrays
   // from d's sample `skip` on.
   void run(int i, int j, const RowDifferences& start, int skip, int count) {

@@ -7,12 +7,14 @@
 // with ours.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <cstdlib>
 #include <new>
 
 #include "../tess_test_support.h"
+#include "tess/face_emitter.h"
 
 namespace {
 std::atomic<long long> g_live_bytes{0};
@@ -49,6 +51,28 @@ void* counted_allocate_or_throw(std::size_t n) {
   if (!p) throw std::bad_alloc();
   return p;
 }
+// Over-aligned types (the row kernels' vector lanes) come through the align_val_t variants:
+// their header is one alignment wide, so that the block after it stays aligned.
+void* counted_allocate_aligned(std::size_t n, std::align_val_t alignment) noexcept {
+  const std::size_t a = std::max(static_cast<std::size_t>(alignment), kHeader);
+  auto* block = static_cast<unsigned char*>(std::aligned_alloc(a, (n + a + a - 1) / a * a));
+  if (!block) return nullptr;
+  *reinterpret_cast<std::size_t*>(block) = n;
+  note_allocation(n);
+  return block + a;
+}
+void counted_free_aligned(void* p, std::align_val_t alignment) noexcept {
+  if (!p) return;
+  const std::size_t a = std::max(static_cast<std::size_t>(alignment), kHeader);
+  unsigned char* block = static_cast<unsigned char*>(p) - a;
+  g_live_bytes -= static_cast<long long>(*reinterpret_cast<std::size_t*>(block));
+  std::free(block);
+}
+void* counted_allocate_aligned_or_throw(std::size_t n, std::align_val_t alignment) {
+  void* p = counted_allocate_aligned(n, alignment);
+  if (!p) throw std::bad_alloc();
+  return p;
+}
 }  // namespace
 
 void* operator new(std::size_t n) { return counted_allocate_or_throw(n); }
@@ -61,6 +85,20 @@ void operator delete(void* p, std::size_t) noexcept { counted_free(p); }
 void operator delete[](void* p, std::size_t) noexcept { counted_free(p); }
 void operator delete(void* p, const std::nothrow_t&) noexcept { counted_free(p); }
 void operator delete[](void* p, const std::nothrow_t&) noexcept { counted_free(p); }
+void* operator new(std::size_t n, std::align_val_t a) { return counted_allocate_aligned_or_throw(n, a); }
+void* operator new[](std::size_t n, std::align_val_t a) { return counted_allocate_aligned_or_throw(n, a); }
+void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+  return counted_allocate_aligned(n, a);
+}
+void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+  return counted_allocate_aligned(n, a);
+}
+void operator delete(void* p, std::align_val_t a) noexcept { counted_free_aligned(p, a); }
+void operator delete[](void* p, std::align_val_t a) noexcept { counted_free_aligned(p, a); }
+void operator delete(void* p, std::size_t, std::align_val_t a) noexcept { counted_free_aligned(p, a); }
+void operator delete[](void* p, std::size_t, std::align_val_t a) noexcept { counted_free_aligned(p, a); }
+void operator delete(void* p, std::align_val_t a, const std::nothrow_t&) noexcept { counted_free_aligned(p, a); }
+void operator delete[](void* p, std::align_val_t a, const std::nothrow_t&) noexcept { counted_free_aligned(p, a); }
 
 namespace fdtess::testing {
 namespace {
@@ -123,6 +161,40 @@ INSTANTIATE_TEST_SUITE_P(
                       MemoryCase{"tests/data/osd/catmark_cube_creases2.obj", BoundaryMode::kEdgeAndCorner},
                       MemoryCase{"tests/data/osd/catmark_tent_creases1.obj", BoundaryMode::kEdgeAndCorner},
                       MemoryCase{"tests/data/osd/catmark_single_crease.obj", BoundaryMode::kEdgeAndCorner, 6}));
+
+// The production path's sample sink: runs, evaluated points and mask points, all discarded.
+struct DiscardingRows {
+  std::size_t samples = 0;
+  void sample(int, int, const Vec3r&, const Vec3r&, const Vec3r&) { ++samples; }
+  void point(int, int, const LimitSample&) { ++samples; }
+  void points(int, int, const Vec3r*, const Vec3r*, int count) { samples += static_cast<std::size_t>(count); }
+  void run(int, int, const RowDifferences&, int, int count) { samples += static_cast<std::size_t>(count); }
+  void end_row(int) {}
+};
+
+TEST(FaceEmitterMemory, SubPatchesOfOneOrTwoQuadsHoldNoState) {
+  // A row along a semi-sharp crease at a high depth crosses hundreds of the smallest
+  // sub-patches: here 256 of 1 quad and 128 of 2 in rows 0 to 3, the rest mask points. A
+  // differenced patch's state is over a kilobyte; these are evaluated row by row instead.
+  constexpr int kSize = 256;
+  FacePlan plan;
+  plan.size = kSize;
+  ControlGrid grid;
+  for (int k = 0; k < 16; ++k) grid[k] = {k % 4 * 1.0, k / 4 * 1.0, 0.1 * k};
+  for (int i = 0; i < kSize; ++i) plan.patches.push_back({i, 0, 1, grid});
+  for (int i = 0; i < kSize; i += 2) plan.patches.push_back({i, 1, 2, grid});
+  for (int j = 4; j <= kSize; ++j)
+    for (int i = 0; i <= kSize; ++i) plan.points.push_back({i, j, LimitSample{}});
+  FaceEmitter<double> emitter(true);
+  DiscardingRows out;
+  const long long before = g_live_bytes.load();
+  g_peak_bytes = before;
+  emitter.emit(plan, out);
+  const long long growth = g_peak_bytes.load() - before;
+  EXPECT_EQ(out.samples, static_cast<std::size_t>((kSize + 1) * (kSize + 1)));
+  // What the emitter's lists of 384 patches take, 8 to 24 bytes each, as they grow.
+  EXPECT_LT(growth, 384 * 64) << "the sub-patches took state";
+}
 
 }  // namespace
 }  // namespace fdtess::testing
