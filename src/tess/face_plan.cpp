@@ -1,10 +1,19 @@
 #include "tess/face_plan.h"
 
 #include <algorithm>
-
+#include <cmath>
 
 namespace fdtess {
 namespace {
+
+// The levels a neighbourhood's semi-sharp edges take to decay: the ceiling of the sharpest.
+int semi_sharp_levels(const LocalMesh& mesh) {
+  float most = 0;
+  for (const auto& quad : mesh.sharpness)
+    for (const float s : quad)
+      if (is_semi_sharp(s)) most = std::max(most, s);
+  return static_cast<int>(std::ceil(most));
+}
 
 // Rotates lattice offset (a, b) by `turns` quarter turns counter-clockwise.
 void rotate(int turns, int& a, int& b) {
@@ -165,6 +174,10 @@ bool FacePlanner::plan(const LocalMesh& neighbourhood, int quad, int depth, Face
     return true;
   }
   templates_.reserve();  // at every depth, so the heap does not depend on it
+  if (const int levels = std::min(depth, semi_sharp_levels(neighbourhood)); levels > 0) {
+    out.patches.reserve(crease_plan_patches(levels));
+    out.points.reserve(crease_plan_points(levels));
+  }
   bool ok = true;
   if (depth == 0) add_corner_points(neighbourhood, quad, whole, out);
   stack_.clear();
