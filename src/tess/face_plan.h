@@ -33,11 +33,10 @@ inline constexpr int kMaxPlacedPoints = 4 * 4 + 4;
 
 // Room for the plan of a face whose semi-sharp creases keep it irregular for `levels` levels
 // (the depth, or the ceiling of their sharpness if that comes first). Not a proven bound but
-// the most the OpenSubdiv shapes' faces took, up to 8.6 x 2^levels sub-patches and 11.9 x
-// 2^levels points, the most at a depth equal to the sharpness. Reserved at once, the plan's
-// vectors do not grow by doubling: each doubling leaves the block it outgrew in the process,
-// which made up a quarter of the growth of the peak memory from depth 2 to 8 on
-// catmark_gregory_test7.
+// the most the OpenSubdiv shapes' faces took: up to 8.6 x 2^levels sub-patches and 11.9 x
+// 2^levels points, at a depth equal to the sharpness. Reserved at once, the plan's vectors do
+// not grow by doubling, each doubling leaving the block it outgrew in the process: on
+// catmark_gregory_test7 the peak RSS grew by 1.5 MiB from depth 2 to 8 instead of 2.1.
 inline std::size_t crease_plan_patches(int levels) { return kMaxPlacedPatches + (std::size_t{9} << levels); }
 inline std::size_t crease_plan_points(int levels) { return kMaxPlacedPoints + (std::size_t{12} << levels); }
 
