@@ -55,6 +55,25 @@ TEST(ParallelTessellation, MatchesTheSerialRunBitForBit) {
   }
 }
 
+TEST(ParallelTessellation, MatchesTheSerialRunBitForBitOnFacesOfMoreThan32Quads) {
+  // At depth 6 the faces along semi-sharp creases go through the row-by-row emitter, whose
+  // smallest sub-patches are evaluated row by row: a band must start them as a whole face does.
+  for (const char* mesh : {"tests/data/osd/catmark_cube_creases2.obj", "tests/data/osd/catmark_tent_creases1.obj"}) {
+    SCOPED_TRACE(mesh);
+    const ControlMesh control = load_mesh(mesh);
+    TessellationOptions options;
+    options.depth = 6;
+    const Tessellator tess(control, options);
+    LogSink serial;
+    tess.run(serial);
+    for (std::size_t chunk : {std::size_t{100}, std::size_t{1000}}) {
+      LogSink parallel;
+      run_parallel(tess, parallel, {2, chunk});
+      EXPECT_TRUE(bitwise_equal(serial.log(), parallel.log())) << "2 threads, chunks of " << chunk;
+    }
+  }
+}
+
 // A sink that only notes where it lies in memory.
 class PlacedSink : public ChunkSink {
  public:
