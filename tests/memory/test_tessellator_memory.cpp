@@ -2,9 +2,13 @@
 // tessellating is counted, and the peak above the starting point is the same at depth 2 and
 // depth 10. Measured with the plan tables off (TessellationOptions::plan_cache_bytes = 0): a
 // table holds a face's whole plan, which has 3 sub-patches per level, so the tables do grow
-// with the depth, up to their fixed capacity (tests/test_face_plan_cache.cpp checks that bound). This file is a test binary of its own (fdtess_memory_tests) because it replaces the
-// global operator new and delete, every variant that a sanitizer runtime would otherwise mix
-// with ours.
+// with the depth, up to their fixed capacity (tests/test_face_plan_cache.cpp checks that
+// bound). The row-by-row emitter's heap is counted on its own too, on a face whose rows cross
+// hundreds of sub-patches.
+//
+// This file is a test binary of its own (fdtess_memory_tests) because it replaces the global
+// operator new and delete, every variant (the aligned ones included) that a sanitizer runtime
+// would otherwise mix with ours.
 #include <gtest/gtest.h>
 
 #include <algorithm>
