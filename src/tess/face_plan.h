@@ -32,14 +32,15 @@ inline constexpr int kMaxPlacedPatches = 4 * 3 * kMaxDepth + 4;
 inline constexpr int kMaxPlacedPoints = 4 * 4 + 4;
 
 // Room for the plan of a face whose semi-sharp creases keep it irregular for `levels` levels
-// (the depth, or the ceiling of their sharpness if that comes first). Not a proven bound but
-// the most that the faces of the 50 OpenSubdiv shapes took at depths 1 to 9: beyond the room
-// above, 7.6 x 2^levels sub-patches (the helmet) and 13.75 x 2^levels points (cube_creases1).
-// Reserved at once, the plan's vectors do not grow by doubling, each doubling leaving the block
-// it outgrew in the process: on catmark_gregory_test7 the peak RSS grew by 1.5 MiB from depth 2
-// to 8 instead of 2.1.
-inline std::size_t crease_plan_patches(int levels) { return kMaxPlacedPatches + (std::size_t{8} << levels); }
-inline std::size_t crease_plan_points(int levels) { return kMaxPlacedPoints + (std::size_t{14} << levels); }
+// (the depth, or the ceiling of their sharpness if that comes first). Reserved at once, the
+// plan's vectors do not grow by doubling, each doubling leaving the block it outgrew in the
+// process: on catmark_gregory_test7 the peak RSS grew by 1.5 MiB from depth 2 to 8 instead of
+// 2.1. Not a proven bound, but what the faces of the 50 OpenSubdiv shapes took at depths 1 to
+// 9, beyond the room above: at most 7.6 x 2^levels sub-patches (the helmet), and 11.6 x
+// 2^levels points at 5 levels or more. At fewer levels a face may take more points (13.75 x on
+// cube_creases1 at 4), and its vector grows once, by a few kilobytes.
+inline std::size_t crease_plan_patches(int levels) { return kMaxPlacedPatches + (std::size_t{9} << levels); }
+inline std::size_t crease_plan_points(int levels) { return kMaxPlacedPoints + (std::size_t{12} << levels); }
 
 struct PlacedPatch {
   int i0 = 0, j0 = 0;  // lattice position of the sub-patch's corner 0 (face orientation)
