@@ -26,6 +26,7 @@
 // (lattice_emitter.h) gives them. They hold no state: along a semi-sharp crease a row crosses
 // hundreds of them at high depths, and a differenced patch's state is over a kilobyte.
 #include <algorithm>
+#include <cstdint>
 #include <stdexcept>
 #include <type_traits>
 #include <vector>
