@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <initializer_list>
 #include <memory>
 #include <vector>
 
@@ -35,43 +36,36 @@ bool bitwise_equal(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
-TEST(ParallelTessellation, MatchesTheSerialRunBitForBit) {
-  for (const char* mesh : {"data/spot.obj", "data/cube.obj", "data/open_grid.obj"}) {
-    SCOPED_TRACE(mesh);
-    const ControlMesh control = load_mesh(mesh);
-    TessellationOptions options;
-    options.depth = 4;
-    const Tessellator tess(control, options);
-    LogSink serial;
-    tess.run(serial);
-    for (int threads : {2, 3}) {
-      // Small chunks cut faces into row bands: the hardest case for determinism.
-      for (std::size_t chunk : {std::size_t{50}, std::size_t{1} << 16}) {
-        LogSink parallel;
-        run_parallel(tess, parallel, {threads, chunk});
-        EXPECT_TRUE(bitwise_equal(serial.log(), parallel.log())) << threads << " threads, chunks of " << chunk;
-      }
+// Runs `mesh` at `depth` serially, then with each thread count and chunk size, and expects the
+// sink to see the same calls and bits every time.
+void expect_parallel_runs_match_serial(const char* mesh, int depth, std::initializer_list<int> thread_counts,
+                                       std::initializer_list<std::size_t> chunks) {
+  SCOPED_TRACE(mesh);
+  const ControlMesh control = load_mesh(mesh);
+  TessellationOptions options;
+  options.depth = depth;
+  const Tessellator tess(control, options);
+  LogSink serial;
+  tess.run(serial);
+  for (int threads : thread_counts)
+    for (std::size_t chunk : chunks) {
+      LogSink parallel;
+      run_parallel(tess, parallel, {threads, chunk});
+      EXPECT_TRUE(bitwise_equal(serial.log(), parallel.log())) << threads << " threads, chunks of " << chunk;
     }
-  }
+}
+
+TEST(ParallelTessellation, MatchesTheSerialRunBitForBit) {
+  // Small chunks cut faces into row bands: the hardest case for determinism.
+  for (const char* mesh : {"data/spot.obj", "data/cube.obj", "data/open_grid.obj"})
+    expect_parallel_runs_match_serial(mesh, 4, {2, 3}, {std::size_t{50}, std::size_t{1} << 16});
 }
 
 TEST(ParallelTessellation, MatchesTheSerialRunBitForBitOnFacesOfMoreThan32Quads) {
   // At depth 6 the faces along semi-sharp creases go through the row-by-row emitter, whose
   // smallest sub-patches are evaluated row by row: a band must start them as a whole face does.
-  for (const char* mesh : {"tests/data/osd/catmark_cube_creases2.obj", "tests/data/osd/catmark_tent_creases1.obj"}) {
-    SCOPED_TRACE(mesh);
-    const ControlMesh control = load_mesh(mesh);
-    TessellationOptions options;
-    options.depth = 6;
-    const Tessellator tess(control, options);
-    LogSink serial;
-    tess.run(serial);
-    for (std::size_t chunk : {std::size_t{100}, std::size_t{1000}}) {
-      LogSink parallel;
-      run_parallel(tess, parallel, {2, chunk});
-      EXPECT_TRUE(bitwise_equal(serial.log(), parallel.log())) << "2 threads, chunks of " << chunk;
-    }
-  }
+  for (const char* mesh : {"tests/data/osd/catmark_cube_creases2.obj", "tests/data/osd/catmark_tent_creases1.obj"})
+    expect_parallel_runs_match_serial(mesh, 6, {2}, {std::size_t{100}, std::size_t{1000}});
 }
 
 // A sink that only notes where it lies in memory.
