@@ -11,7 +11,7 @@ namespace {
 // one or two topologies per valence and crease state, so a few dozen templates serve it.
 constexpr std::size_t kMaxTemplates = 128;
 constexpr std::size_t kTableSize = 512;  // a power of two, 4x kMaxTemplates
-// About 1.2 MB in all, reserved at once (untouched pages cost no RSS).
+// About 0.75 MB in all, reserved at once (untouched pages cost no RSS).
 constexpr std::size_t kCacheRows = 16 * 1024;
 constexpr std::size_t kCacheWeights = 64 * 1024;
 constexpr std::size_t kCacheQuads = 4 * 1024;
@@ -42,6 +42,8 @@ void TemplateStore::clear() {
   row_size.clear();
   column.clear();
   weight.clear();
+  weight_index.clear();
+  palette.clear();
   quads.clear();
   across.clear();
   boundary.clear();
@@ -55,7 +57,8 @@ void TemplateStore::reserve(std::size_t rows, std::size_t weights, std::size_t q
   row_begin.reserve(rows);
   row_size.reserve(rows);
   column.reserve(weights);
-  weight.reserve(weights);
+  weight_index.reserve(weights);
+  palette.reserve(kPaletteSize);
   quads.reserve(quad_count);
   across.reserve(quad_count);
   boundary.reserve(quad_count);
@@ -66,21 +69,67 @@ void TemplateStore::reserve(std::size_t rows, std::size_t weights, std::size_t q
 
 bool TemplateStore::has_room_for(const TemplateStore& o) const {
   auto fits = [](const auto& a, const auto& b) { return a.size() + b.size() <= a.capacity(); };
-  return fits(row_begin, o.row_begin) && fits(column, o.column) && fits(quads, o.quads) &&
-         fits(point_crease, o.point_crease) && fits(keys, o.keys);
+  if (!(fits(row_begin, o.row_begin) && fits(column, o.column) && fits(quads, o.quads) &&
+        fits(point_crease, o.point_crease) && fits(keys, o.keys)))
+    return false;
+  // The distinct weights of `o` that the palette lacks, found by search: a palette is small.
+  const auto in = [](const double* begin, const double* end, double w) {
+    return std::any_of(begin, end, [w](double p) { return std::bit_cast<std::uint64_t>(p) == std::bit_cast<std::uint64_t>(w); });
+  };
+  std::array<double, kPaletteSize> fresh;
+  std::size_t added = 0;
+  for (double w : o.weight) {
+    if (in(palette.data(), palette.data() + palette.size(), w) || in(fresh.data(), fresh.data() + added, w)) continue;
+    if (palette.size() + added == kPaletteSize) return false;
+    fresh[added++] = w;
+  }
+  return true;
 }
 
-Vec3r SplitTemplate::row(std::uint32_t r, const std::vector<Vec3r>& points) const {
-  Vec3r sum{};
-  const std::uint32_t begin = store->row_begin[r], end = begin + store->row_size[r];
-  for (std::uint32_t e = begin; e < end; ++e) {
-    const Vec3r& p = points[store->column[e]];
-    const double w = store->weight[e];
-    sum.x += w * p.x;
-    sum.y += w * p.y;
-    sum.z += w * p.z;
+int TemplateStore::palette_index(double w) {
+  const auto bits = std::bit_cast<std::uint64_t>(w);  // -0 and +0 stay apart, as do all the bits
+  for (std::size_t k = 0; k < palette.size(); ++k)
+    if (std::bit_cast<std::uint64_t>(palette[k]) == bits) return static_cast<int>(k);
+  if (palette.size() == kPaletteSize) return -1;
+  palette.push_back(w);
+  return static_cast<int>(palette.size() - 1);
+}
+
+namespace {
+
+// Each row's weighted sum of the points, its terms in the row's order from zero. `weight_of(e)`
+// gives entry e's weight; taking it as a parameter makes one loop for each of the store's forms.
+template <class WeightOf>
+void weighted_rows(const TemplateStore& store, std::uint32_t first, std::uint32_t count, const Vec3r* points,
+                   WeightOf weight_of, Vec3r* out) {
+  const std::uint16_t* column = store.column.data();
+  for (std::uint32_t r = first; r < first + count; ++r, ++out) {
+    const std::uint32_t begin = store.row_begin[r], end = begin + store.row_size[r];
+    Vec3r sum{};
+    for (std::uint32_t e = begin; e < end; ++e) {
+      const Vec3r& p = points[column[e]];
+      const double w = weight_of(e);
+      sum.x += w * p.x;
+      sum.y += w * p.y;
+      sum.z += w * p.z;
+    }
+    *out = sum;
   }
-  return sum;
+}
+
+}  // namespace
+
+void SplitTemplate::rows(std::uint32_t first, std::uint32_t count, const std::vector<Vec3r>& points,
+                         Vec3r* out) const {
+  if (!store->weight.empty()) {
+    const double* weight = store->weight.data();
+    weighted_rows(*store, first, count, points.data(), [weight](std::uint32_t e) { return weight[e]; }, out);
+    return;
+  }
+  const std::uint8_t* index = store->weight_index.data();
+  const double* palette = store->palette.data();
+  weighted_rows(*store, first, count, points.data(), [index, palette](std::uint32_t e) { return palette[index[e]]; },
+                out);
 }
 
 void SplitTemplate::child_mesh(int k, const std::vector<Vec3r>& parent_points, LocalMesh& out) const {
@@ -95,7 +144,7 @@ void SplitTemplate::child_mesh(int k, const std::vector<Vec3r>& parent_points, L
   out.point_crease.assign(store->point_crease.begin() + c.points_begin,
                           store->point_crease.begin() + c.points_begin + c.point_count);
   out.points.resize(c.point_count);
-  for (std::uint32_t m = 0; m < c.point_count; ++m) out.points[m] = row(c.first_row + m, parent_points);
+  rows(c.first_row, c.point_count, parent_points, out.points.data());
 }
 
 void SplitTemplates::make_key(const LocalMesh& mesh, int quad) {
@@ -173,7 +222,7 @@ const SplitTemplate* SplitTemplates::store_built() {
   for (std::uint32_t b : scratch_.row_begin) cache_.row_begin.push_back(b + weights);
   append(cache_.row_size, scratch_.row_size);
   append(cache_.column, scratch_.column);
-  append(cache_.weight, scratch_.weight);
+  for (double w : scratch_.weight) cache_.weight_index.push_back(static_cast<std::uint8_t>(cache_.palette_index(w)));
   append(cache_.quads, scratch_.quads);
   append(cache_.across, scratch_.across);
   append(cache_.boundary, scratch_.boundary);

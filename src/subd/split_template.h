@@ -18,7 +18,7 @@
 // that need the same bits for the same face on every run (all of fdtess's outputs) must use
 // templates for the same splits whether cached or not: find() builds one when it is missing.
 //
-// Memory: the cache's storage is reserved in one piece (about 1.2 MB) before first use and
+// Memory: the cache's storage is reserved in one piece (about 0.75 MB) before first use and
 // never grows: a mesh with more topologies than fit is served by a template built for one use.
 #include <array>
 #include <cstdint>
@@ -33,11 +33,21 @@ namespace fdtess {
 enum class SplitChild { kPatch, kNeighbourhood };
 
 // Flat arrays that templates are appended to: rows of weights and the children's topologies.
+//
+// A split's weights are few distinct numbers (the Catmark rules' fractions for a few valences,
+// and their crease blends): a cache of 128 templates on OpenSubdiv's creased shapes holds about
+// 45,000 weights of 15 to 31 distinct values. The cache keeps one byte per weight, an index into
+// its `palette`; the template being built keeps its weights as they are, so a template with more
+// distinct weights than a palette holds still serves its one use.
 struct TemplateStore {
+  static constexpr std::size_t kPaletteSize = 256;  // what a one-byte index reaches
+
   std::vector<std::uint32_t> row_begin;  // row r: entries [row_begin[r], row_begin[r] + row_size[r])
   std::vector<std::uint16_t> row_size;
   std::vector<std::uint16_t> column;
-  std::vector<double> weight;
+  std::vector<double> weight;               // entry e's weight itself; or, if empty,
+  std::vector<std::uint8_t> weight_index;   // palette[weight_index[e]]
+  std::vector<double> palette;
   std::vector<std::array<int, 4>> quads, across;
   std::vector<std::array<bool, 4>> boundary;
   std::vector<std::array<float, 4>> sharpness;
@@ -45,9 +55,13 @@ struct TemplateStore {
   std::vector<std::uint32_t> keys;
 
   void clear();
+  // Room for indexed weights (the cache's form).
   void reserve(std::size_t rows, std::size_t weights, std::size_t quad_count, std::size_t points, std::size_t key_words);
-  // Whether `other` can be appended without any array growing past its capacity.
+  // Whether `other` (a store of weights themselves) can be appended without any array growing
+  // past its capacity and without more distinct weights than the palette holds.
   bool has_room_for(const TemplateStore& other) const;
+  // The index of weight `w` in the palette, which gains it if it is new; -1 if the palette is full.
+  int palette_index(double w);
 };
 
 struct SplitTemplate {
@@ -62,8 +76,8 @@ struct SplitTemplate {
   std::array<Child, 4> children;  // child k: OpenSubdiv's child face k (split.h)
   std::uint32_t key_begin = 0, key_size = 0;
 
-  // Row r applied to the parent's points.
-  Vec3r row(std::uint32_t r, const std::vector<Vec3r>& points) const;
+  // Rows first .. first + count - 1 applied to the parent's points, into out[0 .. count - 1].
+  void rows(std::uint32_t first, std::uint32_t count, const std::vector<Vec3r>& points, Vec3r* out) const;
   // Child k's neighbourhood with its points computed from the parent's (no allocation when
   // `out` has room: reserve it for the largest valence).
   void child_mesh(int k, const std::vector<Vec3r>& parent_points, LocalMesh& out) const;

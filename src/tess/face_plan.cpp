@@ -109,7 +109,7 @@ bool FacePlanner::split_by_template(const LocalMesh& mesh, const Work& item, Fac
     const Frame cf = child_frame(item.frame, k);
     const SplitTemplate::Child& c = split->children[k];
     if (c.kind == SplitChild::kPatch) {
-      for (int m = 0; m < 16; ++m) grid[m] = split->row(c.first_row + m, mesh.points);
+      split->rows(c.first_row, 16, mesh.points, grid.data());
       add_patch(cf, grid, out);
       continue;
     }
