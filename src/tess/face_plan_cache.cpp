@@ -96,8 +96,12 @@ std::unique_ptr<LinearFacePlan> LinearFacePlan::tabulate(const LocalMesh& neighb
   LocalMesh basis = neighbourhood;
   basis.link();  // the caller's neighbourhood may come unlinked (NeighbourhoodGatherer::gather)
   FacePlan plan;
-  std::vector<double> raw;  // every value's weights, duplicates included
-  int values = 0;
+  std::size_t planned_patches = 0, planned_points = 0;
+  std::vector<RowSource> sources;
+  // A row per value the table keeps, duplicates included. Only the kept values are written:
+  // at high depths the small sub-patches' control points alone would be several times the
+  // table, and memory the run has once held stays with it (cli/allocator.cpp).
+  std::vector<double> planned;
   // Run b plans points b, b+1, b+2 as the unit vectors x, y, z (the others at the origin), so
   // each coordinate of each planned value is the weight of one point.
   for (int b = 0; b < n; b += 3) {
@@ -107,32 +111,19 @@ std::unique_ptr<LinearFacePlan> LinearFacePlan::tabulate(const LocalMesh& neighb
       t.size_ = plan.size;
       for (const PlacedPatch& pp : plan.patches) t.patches_.push_back({pp.i0, pp.j0, pp.size});
       for (const PlacedPoint& pt : plan.points) t.mask_points_.push_back({pt.i, pt.j});
-      values = kRowsPerPatch * static_cast<int>(t.patches_.size()) +
-               kRowsPerMaskPoint * static_cast<int>(t.mask_points_.size());
-      raw.assign(static_cast<std::size_t>(values) * t.stride_, 0.0);
+      planned_patches = plan.patches.size();
+      planned_points = plan.points.size();
+      sources = t.choose_rows();
+      std::size_t rows = 0;
+      for (const RowSource& s : sources) rows += s.kind == RowSource::kPatch ? kRowsPerPatch : kRowsPerMaskPoint;
+      planned.assign(rows * t.stride_, 0.0);
     }
-    if (plan.patches.size() != t.patches_.size() || plan.points.size() != t.mask_points_.size()) return nullptr;
-    auto put = [&](int value, const Vec3r& v) {
-      double* w = &raw[static_cast<std::size_t>(value) * t.stride_ + b];
-      w[0] = v.x;
-      if (b + 1 < n) w[1] = v.y;
-      if (b + 2 < n) w[2] = v.z;
-    };
-    int value = 0;
-    for (const PlacedPatch& pp : plan.patches)
-      for (const Vec3r& c : pp.grid) put(value++, c);
-    for (const PlacedPoint& pt : plan.points) {
+    if (plan.patches.size() != planned_patches || plan.points.size() != planned_points) return nullptr;
+    for (const PlacedPoint& pt : plan.points)
       if (!pt.sample.smooth) return nullptr;
-      put(value++, pt.sample.position);
-      put(value++, pt.sample.along);
-      put(value++, pt.sample.across);
-    }
+    t.put_run(plan, sources, b, planned);
   }
-  const std::vector<double> planned = t.sample_small_patches(raw);
-  // Freed before the rows are gathered: at high depths these arrays are several times the
-  // table, and memory the run has once held stays with it (cli/allocator.cpp).
-  std::vector<double>().swap(raw);
-  values = static_cast<int>(planned.size() / t.stride_);
+  const int values = static_cast<int>(planned.size() / t.stride_);
   // One row per distinct value: a control point that several sub-patches share was computed
   // once by the planner and copied, so its weights are equal to the bit. Rows are compared in
   // place, as std::vector's operator< compares them.
@@ -166,28 +157,30 @@ std::unique_ptr<LinearFacePlan> LinearFacePlan::tabulate(const LocalMesh& neighb
   return table;
 }
 
-std::vector<double> LinearFacePlan::sample_small_patches(const std::vector<double>& raw) {
-  const std::size_t stride = stride_;
-  auto row = [&](int value) { return raw.begin() + static_cast<std::ptrdiff_t>(value * stride); };
+std::vector<LinearFacePlan::RowSource> LinearFacePlan::choose_rows() {
   std::vector<Placement> kept;
-  for (const Placement& pl : patches_)
-    if (pl.size > kMaxSampledPatchSize) kept.push_back(pl);
+  std::vector<RowSource> sources;
+  for (std::size_t p = 0; p < patches_.size(); ++p)
+    if (patches_[p].size > kMaxSampledPatchSize) {
+      kept.push_back(patches_[p]);
+      sources.push_back({RowSource::kPatch, static_cast<int>(p), 0, 0});
+    }
   // Candidate points: the planner's mask points first, then the small patches' lattice points
   // in plan order. Where two give one lattice point (a shared border), the first is kept, so
   // the choice is fixed by the plan. Rows are made only for the points kept.
   struct Candidate {
     int i, j;
-    int patch;  // -1: mask point `a`; else point (a, b) of that patch
-    int a, b;
+    RowSource source;
   };
   std::vector<Candidate> candidates;
   for (std::size_t k = 0; k < mask_points_.size(); ++k)
-    candidates.push_back({mask_points_[k].i, mask_points_[k].j, -1, static_cast<int>(k), 0});
+    candidates.push_back({mask_points_[k].i, mask_points_[k].j, {RowSource::kMaskPoint, static_cast<int>(k), 0, 0}});
   for (std::size_t p = 0; p < patches_.size(); ++p) {
     const Placement& pl = patches_[p];
     if (pl.size > kMaxSampledPatchSize) continue;
     for (int b = 0; b <= pl.size; ++b)
-      for (int a = 0; a <= pl.size; ++a) candidates.push_back({pl.i0 + a, pl.j0 + b, static_cast<int>(p), a, b});
+      for (int a = 0; a <= pl.size; ++a)
+        candidates.push_back({pl.i0 + a, pl.j0 + b, {RowSource::kLatticePoint, static_cast<int>(p), a, b}});
   }
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const Candidate& x, const Candidate& y) { return x.j < y.j || (x.j == y.j && x.i < y.i); });
@@ -198,43 +191,59 @@ std::vector<double> LinearFacePlan::sample_small_patches(const std::vector<doubl
       if (c.i >= pl.i0 && c.i <= pl.i0 + pl.size && c.j >= pl.j0 && c.j <= pl.j0 + pl.size) return true;
     return false;
   };
-  std::vector<Candidate> chosen;
+  std::vector<Point> chosen;
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     const Candidate& c = candidates[k];
     if (k > 0 && candidates[k - 1].i == c.i && candidates[k - 1].j == c.j) continue;
-    if (!on_kept_patch(c)) chosen.push_back(c);
+    if (on_kept_patch(c)) continue;
+    chosen.push_back({c.i, c.j});
+    sources.push_back(c.source);
   }
-  std::vector<double> out;
-  out.reserve((kRowsPerPatch * kept.size() + kRowsPerMaskPoint * chosen.size()) * stride);
-  for (std::size_t p = 0; p < patches_.size(); ++p)
-    if (patches_[p].size > kMaxSampledPatchSize)
-      out.insert(out.end(), row(kRowsPerPatch * static_cast<int>(p)), row(kRowsPerPatch * static_cast<int>(p + 1)));
-  const int first_point = kRowsPerPatch * static_cast<int>(patches_.size());
-  mask_points_.clear();
-  for (const Candidate& c : chosen) {
-    mask_points_.push_back({c.i, c.j});
-    if (c.patch < 0) {
-      const int v = first_point + kRowsPerMaskPoint * c.a;
-      out.insert(out.end(), row(v), row(v + kRowsPerMaskPoint));
+  patches_ = std::move(kept);
+  mask_points_ = std::move(chosen);
+  return sources;
+}
+
+void LinearFacePlan::put_run(const FacePlan& plan, const std::vector<RowSource>& sources, int b,
+                             std::vector<double>& rows) const {
+  const int coordinates = std::min(3, points_ - b);
+  double* row = rows.data();
+  auto put = [&](const Vec3r& v) {
+    const double c[3] = {v.x, v.y, v.z};
+    for (int k = 0; k < coordinates; ++k) row[b + k] = c[k];
+    row += stride_;
+  };
+  for (const RowSource& s : sources) {
+    if (s.kind == RowSource::kPatch) {
+      for (const Vec3r& c : plan.patches[s.index].grid) put(c);
       continue;
     }
-    // Grid slot 4 j + i holds column i, row j; u runs along i (a), v along j (b).
-    const Placement& pl = patches_[c.patch];
+    if (s.kind == RowSource::kMaskPoint) {
+      const LimitSample& sample = plan.points[s.index].sample;
+      put(sample.position);
+      put(sample.along);
+      put(sample.across);
+      continue;
+    }
+    // Grid slot 4 j + i holds column i, row j; u runs along i (a), v along j (b). The sums run
+    // over the slots in order from zero, as the table's product runs.
+    const PlacedPatch& pp = plan.patches[s.index];
     double bu[4], du[4], bv[4], dv[4];
-    bspline_basis(double(c.a) / pl.size, bu, du);
-    bspline_basis(double(c.b) / pl.size, bv, dv);
-    const std::size_t at = out.size();
-    out.resize(at + kRowsPerMaskPoint * stride, 0.0);
+    bspline_basis(double(s.a) / pp.size, bu, du);
+    bspline_basis(double(s.b) / pp.size, bv, dv);
+    Vec3r value[kRowsPerMaskPoint] = {};
     for (int j = 0; j < 4; ++j)
       for (int i = 0; i < 4; ++i) {
         const double w[kRowsPerMaskPoint] = {bu[i] * bv[j], du[i] * bv[j], bu[i] * dv[j]};
-        const auto control = row(kRowsPerPatch * c.patch + 4 * j + i);
-        for (int r = 0; r < kRowsPerMaskPoint; ++r)
-          for (std::size_t k = 0; k < stride; ++k) out[at + r * stride + k] += w[r] * control[k];
+        const Vec3r& control = pp.grid[4 * j + i];
+        for (int r = 0; r < kRowsPerMaskPoint; ++r) {
+          value[r].x += w[r] * control.x;
+          value[r].y += w[r] * control.y;
+          value[r].z += w[r] * control.z;
+        }
       }
+    for (const Vec3r& v : value) put(v);
   }
-  patches_ = std::move(kept);
-  return out;
 }
 
 void LinearFacePlan::apply(const std::vector<Vec3r>& points, FacePlan& out) const {

@@ -54,10 +54,21 @@ class LinearFacePlan {
   struct Point {
     int i, j;
   };
-  // Replaces the sub-patches of at most kMaxSampledPatchSize quads per side by their lattice
-  // points. `raw`: a row per planned value (16 per patch, then 3 per mask point); returns the
-  // rows of the values that remain, in the same layout.
-  std::vector<double> sample_small_patches(const std::vector<double>& raw);
+  // Where a table's rows come from in a plan: the 16 grid points of a sub-patch kept whole, or
+  // the 3 values (position, along, across) of a mask point or of a lattice point of a small
+  // sub-patch.
+  struct RowSource {
+    enum Kind { kPatch, kMaskPoint, kLatticePoint } kind;
+    int index;  // the plan's sub-patch, or its mask point
+    int a, b;   // kLatticePoint: the point's place in its sub-patch
+  };
+  // From the first plan (patches_ and mask_points_ as planned): replaces the sub-patches of at
+  // most kMaxSampledPatchSize quads per side by their lattice points, leaves in patches_ and
+  // mask_points_ what the table holds, and returns where each of its rows comes from.
+  std::vector<RowSource> choose_rows();
+  // Writes run `b`'s coordinates (points b, b+1, b+2 as unit vectors) of every row into
+  // `rows`, a row of stride_ weights per value.
+  void put_run(const FacePlan& plan, const std::vector<RowSource>& sources, int b, std::vector<double>& rows) const;
 
   int size_ = 1;
   int points_ = 0;  // neighbourhood points
