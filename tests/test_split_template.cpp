@@ -5,7 +5,9 @@
 // the same children.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "subd/regular_patch.h"
 #include "subd/split.h"
@@ -24,7 +26,10 @@ void expect_near(const Vec3r& a, const Vec3r& b) {
   EXPECT_NEAR(a.z, b.z, kTolerance);
 }
 
-bool same_bits(const Vec3r& a, const Vec3r& b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
+bool same_bits(const Vec3r& a, const Vec3r& b) {
+  const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+  return bits(a.x) == bits(b.x) && bits(a.y) == bits(b.y) && bits(a.z) == bits(b.z);
+}
 
 // Child k of `t` applied to `mesh`'s points: the 16 grid points of a regular child, or the
 // points of the child's neighbourhood.
@@ -105,7 +110,8 @@ void sharpen_every_edge_differently(LocalMesh& mesh, int variant) {
     for (int k = 0; k < 4; ++k) {
       const int other = mesh.across[q][k];
       if (other >= 0 && static_cast<std::size_t>(other / 4) < q) continue;
-      for (int end : {mesh.quads[q][k], mesh.quads[q][(k + 1) % 4]}) add_edge(mesh.point_crease[end], mesh.sharpness[q][k]);
+      for (int end : {mesh.quads[q][k], mesh.quads[q][(k + 1) % 4]})
+        add_edge(mesh.point_crease[end], mesh.sharpness[q][k]);
     }
 }
 

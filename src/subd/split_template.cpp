@@ -74,7 +74,8 @@ bool TemplateStore::has_room_for(const TemplateStore& o) const {
     return false;
   // The distinct weights of `o` that the palette lacks, found by search: a palette is small.
   const auto in = [](const double* begin, const double* end, double w) {
-    return std::any_of(begin, end, [w](double p) { return std::bit_cast<std::uint64_t>(p) == std::bit_cast<std::uint64_t>(w); });
+    const auto bits = std::bit_cast<std::uint64_t>(w);
+    return std::any_of(begin, end, [bits](double p) { return std::bit_cast<std::uint64_t>(p) == bits; });
   };
   std::array<double, kPaletteSize> fresh;
   std::size_t added = 0;
@@ -222,6 +223,7 @@ const SplitTemplate* SplitTemplates::store_built() {
   for (std::uint32_t b : scratch_.row_begin) cache_.row_begin.push_back(b + weights);
   append(cache_.row_size, scratch_.row_size);
   append(cache_.column, scratch_.column);
+  // has_room_for() made sure the palette takes every new weight.
   for (double w : scratch_.weight) cache_.weight_index.push_back(static_cast<std::uint8_t>(cache_.palette_index(w)));
   append(cache_.quads, scratch_.quads);
   append(cache_.across, scratch_.across);

@@ -225,8 +225,9 @@ void LinearFacePlan::put_run(const FacePlan& plan, const std::vector<RowSource>&
       put(sample.across);
       continue;
     }
-    // Grid slot 4 j + i holds column i, row j; u runs along i (a), v along j (b). The sums run
-    // over the slots in order from zero, as the table's product runs.
+    // Grid slot 4 j + i holds column i, row j; u runs along i (a), v along j (b). Each sum runs
+    // over the slots in order from zero, as the sums of the slots' rows of weights ran when the
+    // table kept those: the same bits.
     const PlacedPatch& pp = plan.patches[s.index];
     double bu[4], du[4], bv[4], dv[4];
     bspline_basis(double(s.a) / pp.size, bu, du);
