@@ -1,6 +1,6 @@
 // A split template (subd/split_template.h) is one local Catmull-Clark split written down as
-// weights of the parent's points: applied, it gives the children the splitter gives, to
-// rounding. The cache keeps each weight as an index into a palette of the distinct weights; a
+// weights of the parent's points, found by running the splitter on unit points: applied, it
+// gives the children the splitter gives, to rounding. The cache keeps each weight as an index into a palette of the distinct weights; a
 // template with more distinct weights than the palette holds is served for its one use, with
 // the same children.
 #include <gtest/gtest.h>
@@ -115,8 +115,18 @@ void sharpen_every_edge_differently(LocalMesh& mesh, int variant) {
     }
 }
 
-TEST(SplitTemplates, GiveTheSplittersChildrenOnCreasedAndSmoothNeighbourhoods) {
-  for (const char* path : {"tests/data/osd/catmark_cube_creases1.obj", "tests/data/osd/catmark_pyramid.obj"}) {
+TEST(SplitTemplates, GiveTheSplittersChildrenOnCreasedSmoothAndBoundaryNeighbourhoods) {
+  // Each template is built from several runs of the splitter (three points a run); the boundary
+  // meshes' regular children have phantom points.
+  struct Case {
+    const char* path;
+    bool shared;  // whether some of its faces share a topology
+  };
+  for (const Case& c : {Case{"tests/data/osd/catmark_cube_creases1.obj", true},
+                        Case{"tests/data/osd/catmark_pyramid.obj", true},
+                        Case{"tests/data/osd/catmark_chaikin1.obj", true},
+                        Case{"tests/data/osd/catmark_edgecorner.obj", false}, Case{"data/open_grid.obj", false}}) {
+    const char* path = c.path;
     SCOPED_TRACE(path);
     const Neighbourhoods n = irregular_neighbourhoods(path);
     ASSERT_FALSE(n.meshes.empty());
@@ -128,7 +138,38 @@ TEST(SplitTemplates, GiveTheSplittersChildrenOnCreasedAndSmoothNeighbourhoods) {
       expect_children_as_split(*t, n.meshes[f], n.quads[f]);
     }
     EXPECT_GT(templates.cached(), 0u);
-    EXPECT_LT(templates.cached(), n.meshes.size()) << "faces alike share a template";
+    if (c.shared) {
+      EXPECT_LT(templates.cached(), n.meshes.size()) << "faces alike share a template";
+    }
+  }
+}
+
+TEST(RegularPatchSlots, GatherWhatGatherRegularPatchGathers) {
+  // The two steps that template building uses give gather_regular_patch's result and grid.
+  for (const char* path : {"tests/data/osd/catmark_edgecorner.obj", "data/open_grid.obj",
+                           "tests/data/osd/catmark_chaikin1.obj"}) {
+    SCOPED_TRACE(path);
+    const Neighbourhoods n = irregular_neighbourhoods(path);
+    int regular = 0;
+    for (std::size_t f = 0; f < n.meshes.size(); ++f) {
+      LocalMesh refined;
+      std::array<int, 4> child_quad{};
+      SplitScratch scratch;
+      ASSERT_TRUE(split_face(n.meshes[f], n.quads[f], CreaseMethod::kUniform, refined, child_quad, scratch));
+      for (int k = 0; k < 4; ++k) {
+        ControlGrid direct, stepped;
+        VertexRing ring;
+        PatchSlots slots;
+        const bool gathered = gather_regular_patch(refined, child_quad[k], BoundaryMode::kEdgeAndCorner, direct, ring);
+        const bool found = regular_patch_slots(refined, child_quad[k], BoundaryMode::kEdgeAndCorner, slots, ring) &&
+                           grid_from_slots(refined.points, slots, stepped);
+        ASSERT_EQ(found, gathered);
+        if (!gathered) continue;
+        ++regular;
+        for (int s = 0; s < 16; ++s) EXPECT_TRUE(same_bits(direct[s], stepped[s])) << s;
+      }
+    }
+    EXPECT_GT(regular, 0);
   }
 }
 

@@ -107,9 +107,7 @@ bool fill_phantoms(ControlGrid& g, std::array<bool, 16>& known) {
 
 }  // namespace
 
-bool gather_regular_patch(const LocalMesh& mesh, int quad, BoundaryMode mode, ControlGrid& grid,
-                          VertexRing& ring) {
-  std::array<int, 16> slots;
+bool regular_patch_slots(const LocalMesh& mesh, int quad, BoundaryMode mode, PatchSlots& slots, VertexRing& ring) {
   slots.fill(-1);
   for (int k = 0; k < 4; ++k) {
     if (!collect_ring(mesh, quad, k, ring)) return false;
@@ -118,12 +116,22 @@ bool gather_regular_patch(const LocalMesh& mesh, int quad, BoundaryMode mode, Co
     if (face_slot < 0 || !regular_sector(ring, face_slot, mode, sector)) return false;
     if (!place_ring(ring, k, face_slot, sector, slots)) return false;
   }
+  return true;
+}
+
+bool grid_from_slots(const std::vector<Vec3r>& points, const PatchSlots& slots, ControlGrid& grid) {
   std::array<bool, 16> known{};
   for (int s = 0; s < 16; ++s) {
     known[s] = slots[s] >= 0;
-    if (known[s]) grid[s] = mesh.points[slots[s]];
+    if (known[s]) grid[s] = points[slots[s]];
   }
   return fill_phantoms(grid, known);
+}
+
+bool gather_regular_patch(const LocalMesh& mesh, int quad, BoundaryMode mode, ControlGrid& grid,
+                          VertexRing& ring) {
+  PatchSlots slots;
+  return regular_patch_slots(mesh, quad, mode, slots, ring) && grid_from_slots(mesh.points, slots, grid);
 }
 
 }  // namespace fdtess

@@ -6,6 +6,7 @@
 // crease or corner along the face's edges is treated the same way: the faces beyond it are
 // replaced by phantoms (regular_patch.cpp says when that is exact).
 #include <array>
+#include <vector>
 
 #include "subd/local_mesh.h"
 
@@ -20,5 +21,13 @@ using ControlGrid = std::array<Vec3r, 16>;
 // `ring` is scratch space, reused between calls.
 bool gather_regular_patch(const LocalMesh& mesh, int quad, BoundaryMode mode, ControlGrid& grid,
                           VertexRing& ring);
+
+// gather_regular_patch in two steps, for callers that gather from many meshes of one topology.
+// The first finds the mesh point of each grid slot (-1: a phantom), from the topology alone,
+// and returns false where gather_regular_patch does for the topology; the second takes the
+// points and makes the phantoms, giving gather_regular_patch's grid and result.
+using PatchSlots = std::array<int, 16>;
+bool regular_patch_slots(const LocalMesh& mesh, int quad, BoundaryMode mode, PatchSlots& slots, VertexRing& ring);
+bool grid_from_slots(const std::vector<Vec3r>& points, const PatchSlots& slots, ControlGrid& grid);
 
 }  // namespace fdtess

@@ -14,7 +14,8 @@ namespace fdtess {
 // Buffers the splitter reuses from call to call, so that it allocates nothing per face.
 struct SplitScratch {
   VertexRing ring;
-  std::vector<int> face_child, edge_point, remap;
+  std::vector<int> face_child, edge_point;
+  std::vector<int> remap;  // after extract_neighbourhood: each src point's index in dst, or -1
   std::vector<Vec3r> neighbours, face_centres;
 };
 

@@ -265,8 +265,20 @@ bool SplitTemplates::build(const LocalMesh& mesh, int quad) {
     };
     for (int k = 0; k < 4; ++k) {
       SplitTemplate::Child& child = built_.children[k];
-      if (batch == 0) child.first_row = static_cast<std::uint32_t>(r);
-      if (gather_regular_patch(refined_, child_quad[k], mode_, grid, ring_)) {
+      // Every batch's refined mesh has the first one's topology: later batches take the same
+      // points of it that the first batch's gathering and extraction found.
+      if (batch > 0) {
+        if (child.kind == SplitChild::kPatch) {
+          grid_from_slots(refined_.points, child_slots_[k], grid);
+          for (const Vec3r& g : grid) put(g);
+        } else {
+          for (int source : child_sources_[k]) put(refined_.points[source]);
+        }
+        continue;
+      }
+      child.first_row = static_cast<std::uint32_t>(r);
+      if (regular_patch_slots(refined_, child_quad[k], mode_, child_slots_[k], ring_) &&
+          grid_from_slots(refined_.points, child_slots_[k], grid)) {
         child.kind = SplitChild::kPatch;
         for (const Vec3r& g : grid) put(g);
         continue;
@@ -274,7 +286,10 @@ bool SplitTemplates::build(const LocalMesh& mesh, int quad) {
       child.kind = SplitChild::kNeighbourhood;
       child.quad = extract_neighbourhood(refined_, child_quad[k], child_, split_scratch_);
       for (const Vec3r& p : child_.points) put(p);
-      if (batch != 0) continue;
+      // extract_neighbourhood's remap numbers the refined points it copied.
+      child_sources_[k].resize(child_.points.size());
+      for (std::size_t source = 0; source < split_scratch_.remap.size(); ++source)
+        if (const int m = split_scratch_.remap[source]; m >= 0) child_sources_[k][m] = static_cast<int>(source);
       child.quads_begin = static_cast<std::uint32_t>(scratch_.quads.size());
       child.quad_count = static_cast<std::uint32_t>(child_.quads.size());
       child.points_begin = static_cast<std::uint32_t>(scratch_.point_crease.size());

@@ -119,6 +119,10 @@ class SplitTemplates {
   SplitTemplate built_;
   std::vector<double> dense_;
   LocalMesh unit_, refined_, child_;
+  // Per child of the template being built: the refined mesh's point in each grid slot of a
+  // regular child, or the refined point of each of an irregular child's points.
+  std::array<PatchSlots, 4> child_slots_;
+  std::array<std::vector<int>, 4> child_sources_;
   SplitScratch split_scratch_;
   VertexRing ring_;
 };
