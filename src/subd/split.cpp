@@ -60,7 +60,7 @@ struct Refiner {
 }  // namespace
 
 bool split_face(const LocalMesh& parent, int quad, CreaseMethod method, LocalMesh& child,
-                std::array<int, 4>& child_quad, SplitScratch& scratch) {
+                std::array<int, 4>& child_quad, SplitScratch& scratch, bool link) {
   const auto corners = parent.quads[quad];
   child.clear();
 
@@ -99,7 +99,7 @@ bool split_face(const LocalMesh& parent, int quad, CreaseMethod method, LocalMes
       if (q == quad) child_quad[j] = static_cast<int>(child.quads.size()) - 1;
     }
   }
-  child.link();
+  if (link) child.link();
   return true;
 }
 

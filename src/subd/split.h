@@ -23,9 +23,10 @@ struct SplitScratch {
 // the face at its corner k; its corner 0 is the child of that corner, its corner 1 the midpoint
 // child of edge k, corner 2 the face point, corner 3 the child of edge k-1 (OpenSubdiv's child
 // face order). The child's sharpness decays by `method`. Returns false if a corner's ring is
-// incomplete in `parent`.
+// incomplete in `parent`. Without `link`, the child's `across` is left empty: for callers that
+// read only its points.
 bool split_face(const LocalMesh& parent, int quad, CreaseMethod method, LocalMesh& child,
-                std::array<int, 4>& child_quad, SplitScratch& scratch);
+                std::array<int, 4>& child_quad, SplitScratch& scratch, bool link = true);
 
 // Copies into `dst` the quads of `src` that touch a corner of `quad`, and returns the index of
 // `quad` in `dst`. Keeps the recursion's local mesh from growing level by level.

@@ -255,7 +255,8 @@ bool SplitTemplates::build(const LocalMesh& mesh, int quad) {
       Vec3r& u = unit_.points[3 * batch + c];
       (c == 0 ? u.x : c == 1 ? u.y : u.z) = 1.0;
     }
-    if (!split_face(unit_, quad, method_, refined_, child_quad, split_scratch_)) return false;
+    // Only the first run's refined mesh is walked (below): the later ones need no links.
+    if (!split_face(unit_, quad, method_, refined_, child_quad, split_scratch_, batch == 0)) return false;
     int r = 0;
     auto put = [&](const Vec3r& v) {
       if (batch == 0) dense_.resize(static_cast<std::size_t>(r + 1) * n, 0.0);
