@@ -14,6 +14,7 @@
 #include "io/obj_reader.h"
 #include "mesh/control_mesh.h"
 #include "subd/quad_mesh.h"
+#include "tess/gather.h"
 #include "tess/tessellator.h"
 
 namespace fdtess::testing {
@@ -32,6 +33,16 @@ struct CornerKind {
   bool extraordinary = false;
   bool interior_valence2 = false;  // the limit normal's sign is undefined there
 };
+
+// The faces of a mesh that the regular fast path (gather_interior_regular) does not take.
+inline std::vector<std::uint32_t> irregular_faces(const QuadMesh& quads) {
+  NeighbourhoodGatherer gatherer(quads);
+  ControlGrid grid;
+  std::vector<std::uint32_t> faces;
+  for (std::uint32_t f = 0; f < quads.mesh.num_faces(); ++f)
+    if (!gatherer.gather_interior_regular(FaceIndex(f), grid)) faces.push_back(f);
+  return faces;
+}
 
 inline CornerKind corner_kind(const QuadMesh& q, FaceIndex f, int k, BoundaryMode mode) {
   const SurfaceMesh& m = q.mesh;

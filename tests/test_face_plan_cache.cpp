@@ -90,16 +90,6 @@ int points_on_patches(const FacePlan& plan) {
   return on;
 }
 
-// The faces of a mesh that the regular fast path does not take.
-std::vector<std::uint32_t> irregular_faces(const QuadMesh& quads) {
-  NeighbourhoodGatherer gatherer(quads);
-  ControlGrid grid;
-  std::vector<std::uint32_t> faces;
-  for (std::uint32_t f = 0; f < quads.mesh.num_faces(); ++f)
-    if (!gatherer.gather_interior_regular(FaceIndex(f), grid)) faces.push_back(f);
-  return faces;
-}
-
 TEST(FacePlanCache, TabulatedPlansMatchThePlannerOnEveryIrregularFace) {
   for (const char* mesh : {"data/cube.obj", "data/spot.obj", "data/tri_ngon.obj", "tests/data/osd/catmark_pyramid.obj",
                            "tests/data/osd/catmark_smoothtris0.obj", "tests/data/osd/catmark_toroidal_tet.obj"}) {

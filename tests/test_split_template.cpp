@@ -81,9 +81,7 @@ Neighbourhoods irregular_neighbourhoods(const char* path) {
   const QuadMesh quads = make_quad_mesh(load_mesh(path), BoundaryMode::kEdgeAndCorner);
   NeighbourhoodGatherer gatherer(quads);
   Neighbourhoods out;
-  ControlGrid grid;
-  for (std::uint32_t f = 0; f < quads.mesh.num_faces(); ++f) {
-    if (gatherer.gather_interior_regular(FaceIndex(f), grid)) continue;
+  for (std::uint32_t f : irregular_faces(quads)) {
     out.meshes.emplace_back();
     out.quads.push_back(gatherer.gather(FaceIndex(f), out.meshes.back()));
   }

@@ -30,6 +30,15 @@ std::uint64_t hash_words(const std::vector<std::uint32_t>& words) {
   return h;
 }
 
+// The first of [begin, end) with the bits of `w` (-0 and +0 stay apart, as do all the bits),
+// or null.
+const double* find_bits(const double* begin, const double* end, double w) {
+  const auto bits = std::bit_cast<std::uint64_t>(w);
+  for (const double* p = begin; p != end; ++p)
+    if (std::bit_cast<std::uint64_t>(*p) == bits) return p;
+  return nullptr;
+}
+
 template <class T>
 void append(std::vector<T>& dst, const std::vector<T>& src) {
   dst.insert(dst.end(), src.begin(), src.end());
@@ -73,14 +82,12 @@ bool TemplateStore::has_room_for(const TemplateStore& o) const {
         fits(point_crease, o.point_crease) && fits(keys, o.keys)))
     return false;
   // The distinct weights of `o` that the palette lacks, found by search: a palette is small.
-  const auto in = [](const double* begin, const double* end, double w) {
-    const auto bits = std::bit_cast<std::uint64_t>(w);
-    return std::any_of(begin, end, [bits](double p) { return std::bit_cast<std::uint64_t>(p) == bits; });
-  };
   std::array<double, kPaletteSize> fresh;
   std::size_t added = 0;
   for (double w : o.weight) {
-    if (in(palette.data(), palette.data() + palette.size(), w) || in(fresh.data(), fresh.data() + added, w)) continue;
+    if (find_bits(palette.data(), palette.data() + palette.size(), w) != nullptr ||
+        find_bits(fresh.data(), fresh.data() + added, w) != nullptr)
+      continue;
     if (palette.size() + added == kPaletteSize) return false;
     fresh[added++] = w;
   }
@@ -88,9 +95,8 @@ bool TemplateStore::has_room_for(const TemplateStore& o) const {
 }
 
 int TemplateStore::palette_index(double w) {
-  const auto bits = std::bit_cast<std::uint64_t>(w);  // -0 and +0 stay apart, as do all the bits
-  for (std::size_t k = 0; k < palette.size(); ++k)
-    if (std::bit_cast<std::uint64_t>(palette[k]) == bits) return static_cast<int>(k);
+  if (const double* p = find_bits(palette.data(), palette.data() + palette.size(), w))
+    return static_cast<int>(p - palette.data());
   if (palette.size() == kPaletteSize) return -1;
   palette.push_back(w);
   return static_cast<int>(palette.size() - 1);
