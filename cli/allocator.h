@@ -7,4 +7,9 @@ namespace fdtess::cli {
 // Call first in main(), before the input is read: only memory taken afterwards is affected.
 void configure_allocator();
 
+// Call once the control mesh and the tessellator's set-up are built, before the output: the
+// main thread's first segment, on huge pages while loading, takes ordinary pages for what it
+// first touches from here on (allocator.cpp says why).
+void end_of_loading();
+
 }  // namespace fdtess::cli

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <utility>
 
+#include "allocator.h"
 #include "commands.h"
 #include "io/read_input.h"
 #include "mesh/control_mesh.h"
@@ -194,6 +195,7 @@ int run_info(const InfoOptions& options) {
   TopologyReport report;
   if (analysis.manifold()) {
     ControlMesh mesh = build_control_mesh(std::move(soup));
+    end_of_loading();  // as `tessellate` does, so that the two load alike
     report = report_topology(mesh, topology_options);
     if (uv.present)
       uv.seam_edges = build_uv_mesh(mesh, UvMode::kBoundaries, report.boundary, false).seam_edges;

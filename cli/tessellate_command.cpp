@@ -11,6 +11,7 @@
 #include <optional>
 #include <nlohmann/json.hpp>
 
+#include "allocator.h"
 #include "commands.h"
 #include "interrupts.h"
 #include "tessellate_options.h"
@@ -142,6 +143,7 @@ int run_tessellate(const TessellateOptions& options) {
   // is read from here on.
   const Tessellator tessellator(control, tess, ControlMeshUse::kTake);
   say_plan(options, tessellator, build_seconds, seconds_text(setup_start));
+  end_of_loading();
 
   ProgressBar bar("faces", progress_enabled(options.progress));
   WriteOptions write;
