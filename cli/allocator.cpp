@@ -34,7 +34,7 @@
 // untouched pages to ordinary pages: what loading made huge stays huge, and the few MiB of buffers,
 // plan tables and templates that the tessellation adds grow by the page, as before. The price is
 // the unused part of loading's huge pages: up to 5 MiB more for a whole run (4.8 MiB on 200,934
-// faces, 0.1 to 4.5 on small meshes).
+// faces, 0 to 4.4 on small meshes).
 #include "allocator.h"
 
 #if FDTESS_MIMALLOC

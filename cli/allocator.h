@@ -4,12 +4,13 @@
 
 namespace fdtess::cli {
 
-// Call first in main(), before the input is read: only memory taken afterwards is affected.
+// Call first in main(), before the input is read.
 void configure_allocator();
 
 // Call once the control mesh and the tessellator's set-up are built, before the output: the
 // main thread's first segment, on huge pages while loading, takes ordinary pages for what it
-// first touches from here on (allocator.cpp says why).
+// first touches from here on (allocator.cpp says why). An asset's conversion, which loads and
+// tessellates its primitives in turn, does not call it and stays on huge pages.
 void end_of_loading();
 
 }  // namespace fdtess::cli
