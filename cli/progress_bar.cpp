@@ -83,8 +83,15 @@ void ProgressBar::draw(std::uint64_t done, std::uint64_t total) {
   const std::size_t room = columns > tail.size() + 3 ? columns - tail.size() - 3 : 0;
   const std::size_t inner = std::clamp<std::size_t>(room, 10, 40);
   const auto filled = static_cast<std::size_t>(std::min(fraction, 1.0) * static_cast<double>(inner));
-  std::string line = "[" + std::string(filled, '=') +
-                     (filled < inner ? ">" + std::string(inner - filled - 1, ' ') : "") + "]" + tail;
+  // Appended piece by piece: GCC 12 warned (-Wrestrict) on the inlined operator+ chain.
+  std::string line = "[";
+  line.append(filled, '=');
+  if (filled < inner) {
+    line += '>';
+    line.append(inner - filled - 1, ' ');
+  }
+  line += ']';
+  line += tail;
   const std::size_t width = line.size();
   if (width < width_) line += std::string(width_ - width, ' ');
   width_ = width;
