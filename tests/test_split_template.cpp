@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <string>
 
 #include "subd/regular_patch.h"
 #include "subd/split.h"
@@ -168,6 +169,35 @@ TEST(RegularPatchSlots, GatherWhatGatherRegularPatchGathers) {
       }
     }
     EXPECT_GT(regular, 0);
+  }
+}
+
+TEST(SplitPoints, MakeWhatSplitFaceMakesFromOtherPointsOnTheSameTopology) {
+  // Template building splits one topology many times with other points: the first split
+  // records how it made the refined points, the others only make them again.
+  for (const char* path : {"tests/data/osd/catmark_cube_creases1.obj", "tests/data/osd/catmark_edgecorner.obj",
+                           "tests/data/osd/catmark_chaikin1.obj", "data/open_grid.obj"}) {
+    for (CreaseMethod method : {CreaseMethod::kUniform, CreaseMethod::kChaikin}) {
+      SCOPED_TRACE(std::string(path) + (method == CreaseMethod::kChaikin ? " chaikin" : " uniform"));
+      const Neighbourhoods n = irregular_neighbourhoods(path);
+      ASSERT_FALSE(n.meshes.empty());
+      for (std::size_t f = 0; f < n.meshes.size(); ++f) {
+        LocalMesh refined;
+        std::array<int, 4> child_quad{};
+        SplitScratch scratch;
+        SplitRecipe recipe;
+        ASSERT_TRUE(split_face(n.meshes[f], n.quads[f], method, refined, child_quad, scratch, &recipe));
+        LocalMesh moved = n.meshes[f];  // the same topology, every point elsewhere
+        for (std::size_t p = 0; p < moved.points.size(); ++p)
+          moved.points[p] = 1.7 * moved.points[p] + Vec3r{0.3 + 0.01 * double(p), -0.2, 0.9 - 0.02 * double(p)};
+        ASSERT_TRUE(split_face(moved, n.quads[f], method, refined, child_quad, scratch));
+        std::vector<Vec3r> again;
+        split_points(moved, recipe, method, again, scratch);
+        ASSERT_EQ(again.size(), refined.points.size());
+        for (std::size_t p = 0; p < again.size(); ++p)
+          EXPECT_TRUE(same_bits(again[p], refined.points[p])) << "face " << f << ", point " << p;
+      }
+    }
   }
 }
 

@@ -28,31 +28,41 @@ RefinedPoint vertex_point(const LocalMesh& m, const VertexRing& r, CreaseMethod 
   return catmark_vertex_point(stencil, method);
 }
 
+// The point on edge k of quad q: the Catmark edge rule on its ends and the face points on both
+// sides (child point face_child[q'] of quad q'), or the midpoint of a boundary edge.
+RefinedPoint edge_point(const LocalMesh& parent, int q, int k, const std::vector<Vec3r>& child_points,
+                        const std::vector<int>& face_child, CreaseMethod method) {
+  const auto& f = parent.quads[q];
+  const int a = f[k], b = f[(k + 1) & 3];
+  const int twin = parent.across[q][k];
+  EdgeStencil stencil{parent.points[a], parent.points[b], parent.point_crease[a], parent.point_crease[b],
+                      parent.sharpness[q][k], {}, {}};
+  if (twin >= 0) {
+    stencil.face_a = child_points[face_child[q]];
+    stencil.face_b = child_points[face_child[twin >> 2]];
+  } else {
+    stencil.sharpness = kInfiniteSharpness;  // a boundary edge: its midpoint
+  }
+  float half_a = 0, half_b = 0;
+  return catmark_edge_point(stencil, method, half_a, half_b);
+}
+
 struct Refiner {
   const LocalMesh& parent;
   LocalMesh& child;
   CreaseMethod method;
-  std::vector<int>& edge_point;  // per directed parent edge slot 4*q+k, child point index
+  std::vector<int>& edge_point_of;  // per directed parent edge slot 4*q+k, child point index
+  const std::vector<int>& face_child;
+  SplitRecipe* recipe;
 
   // The child point on edge k of quad q, computed once per undirected edge.
-  int edge_child(int q, int k, const std::vector<int>& face_child) {
-    int& slot = edge_point[4 * q + k];
+  int edge_child(int q, int k) {
+    int& slot = edge_point_of[4 * q + k];
     if (slot >= 0) return slot;
-    const auto& f = parent.quads[q];
-    const int a = f[k], b = f[(k + 1) & 3];
-    const int twin = parent.across[q][k];
-    EdgeStencil stencil{parent.points[a], parent.points[b], parent.point_crease[a], parent.point_crease[b],
-                        parent.sharpness[q][k], {}, {}};
-    if (twin >= 0) {
-      stencil.face_a = child.points[face_child[q]];
-      stencil.face_b = child.points[face_child[twin >> 2]];
-      edge_point[twin] = static_cast<int>(child.points.size());
-    } else {
-      stencil.sharpness = kInfiniteSharpness;  // a boundary edge: its midpoint
-    }
-    float half_a = 0, half_b = 0;
-    const RefinedPoint p = catmark_edge_point(stencil, method, half_a, half_b);
+    const RefinedPoint p = edge_point(parent, q, k, child.points, face_child, method);
     slot = child.add_point(p.position, p.crease);
+    if (const int twin = parent.across[q][k]; twin >= 0) edge_point_of[twin] = slot;
+    if (recipe) recipe->edges.push_back({q, k});
     return slot;
   }
 };
@@ -60,9 +70,10 @@ struct Refiner {
 }  // namespace
 
 bool split_face(const LocalMesh& parent, int quad, CreaseMethod method, LocalMesh& child,
-                std::array<int, 4>& child_quad, SplitScratch& scratch, bool link) {
+                std::array<int, 4>& child_quad, SplitScratch& scratch, SplitRecipe* recipe) {
   const auto corners = parent.quads[quad];
   child.clear();
+  if (recipe) recipe->edges.clear();
 
   std::array<int, 4> vertex_child{};
   VertexRing& ring = scratch.ring;
@@ -70,6 +81,7 @@ bool split_face(const LocalMesh& parent, int quad, CreaseMethod method, LocalMes
     if (!collect_ring(parent, quad, k, ring)) return false;
     const RefinedPoint p = vertex_point(parent, ring, method, scratch);
     vertex_child[k] = child.add_point(p.position, p.crease);
+    if (recipe) recipe->corner_rings[k] = ring;
   }
   const int nq = static_cast<int>(parent.quads.size());
   std::vector<int>& face_child = scratch.face_child;
@@ -77,7 +89,7 @@ bool split_face(const LocalMesh& parent, int quad, CreaseMethod method, LocalMes
   for (int q = 0; q < nq; ++q) face_child[q] = child.add_point(face_point(parent, q));
 
   scratch.edge_point.assign(4 * nq, -1);
-  Refiner refiner{parent, child, method, scratch.edge_point};
+  Refiner refiner{parent, child, method, scratch.edge_point, face_child, recipe};
   for (int q = 0; q < nq; ++q) {
     const auto& f = parent.quads[q];
     for (int j = 0; j < 4; ++j) {
@@ -87,8 +99,8 @@ bool split_face(const LocalMesh& parent, int quad, CreaseMethod method, LocalMes
       if (parent.across[q][j] < 0 && !parent.boundary[q][j]) return false;
       if (parent.across[q][jp] < 0 && !parent.boundary[q][jp]) return false;
       const int corner_index = static_cast<int>(std::find(corners.begin(), corners.end(), f[j]) - corners.begin());
-      const int e_out = refiner.edge_child(q, j, face_child);
-      const int e_in = refiner.edge_child(q, jp, face_child);
+      const int e_out = refiner.edge_child(q, j);
+      const int e_in = refiner.edge_child(q, jp);
       // The child edges along the parent's edges keep their decayed sharpness; the ones
       // inside the parent face are smooth.
       const PointCrease& at = parent.point_crease[f[j]];
@@ -99,8 +111,24 @@ bool split_face(const LocalMesh& parent, int quad, CreaseMethod method, LocalMes
       if (q == quad) child_quad[j] = static_cast<int>(child.quads.size()) - 1;
     }
   }
-  if (link) child.link();
+  child.link();
   return true;
+}
+
+void split_points(const LocalMesh& parent, const SplitRecipe& recipe, CreaseMethod method, std::vector<Vec3r>& points,
+                  SplitScratch& scratch) {
+  points.clear();
+  for (const VertexRing& ring : recipe.corner_rings)
+    points.push_back(vertex_point(parent, ring, method, scratch).position);
+  const int nq = static_cast<int>(parent.quads.size());
+  std::vector<int>& face_child = scratch.face_child;
+  face_child.resize(nq);
+  for (int q = 0; q < nq; ++q) {
+    face_child[q] = static_cast<int>(points.size());
+    points.push_back(face_point(parent, q));
+  }
+  for (const auto& [q, k] : recipe.edges)
+    points.push_back(edge_point(parent, q, k, points, face_child, method).position);
 }
 
 int extract_neighbourhood(const LocalMesh& src, int quad, LocalMesh& dst, SplitScratch& scratch) {

@@ -19,14 +19,27 @@ struct SplitScratch {
   std::vector<Vec3r> neighbours, face_centres;
 };
 
+// The order in which split_face made a child's points: the rings of the face's corners, and
+// the parent edges (quad, edge) whose points it made, as it made them. Enough to make the same
+// points again from other points on the same topology (split_points), without its walks.
+struct SplitRecipe {
+  std::array<VertexRing, 4> corner_rings;
+  std::vector<std::array<int, 2>> edges;
+};
+
 // Refines the neighbourhood of `quad` in `parent` into `child`. child_quad[k] is the child of
 // the face at its corner k; its corner 0 is the child of that corner, its corner 1 the midpoint
 // child of edge k, corner 2 the face point, corner 3 the child of edge k-1 (OpenSubdiv's child
 // face order). The child's sharpness decays by `method`. Returns false if a corner's ring is
-// incomplete in `parent`. Without `link`, the child's `across` is left empty: for callers that
-// read only its points.
+// incomplete in `parent`. With `recipe`, also records how the child's points were made.
 bool split_face(const LocalMesh& parent, int quad, CreaseMethod method, LocalMesh& child,
-                std::array<int, 4>& child_quad, SplitScratch& scratch, bool link = true);
+                std::array<int, 4>& child_quad, SplitScratch& scratch, SplitRecipe* recipe = nullptr);
+
+// The child's points that split_face would make from `parent`, whose topology, creases and
+// sharpness are those it recorded `recipe` on (only the points differ): the same operations in
+// the same order, so the same bits.
+void split_points(const LocalMesh& parent, const SplitRecipe& recipe, CreaseMethod method, std::vector<Vec3r>& points,
+                  SplitScratch& scratch);
 
 // Copies into `dst` the quads of `src` that touch a corner of `quad`, and returns the index of
 // `quad` in `dst`. Keeps the recursion's local mesh from growing level by level.

@@ -261,8 +261,13 @@ bool SplitTemplates::build(const LocalMesh& mesh, int quad) {
       Vec3r& u = unit_.points[3 * batch + c];
       (c == 0 ? u.x : c == 1 ? u.y : u.z) = 1.0;
     }
-    // Only the first run's refined mesh is walked (below): the later ones need no links.
-    if (!split_face(unit_, quad, method_, refined_, child_quad, split_scratch_, batch == 0)) return false;
+    // Every run refines the same topology: the first records how it made the refined points,
+    // and the later ones make only those points again, the same way.
+    if (batch == 0) {
+      if (!split_face(unit_, quad, method_, refined_, child_quad, split_scratch_, &recipe_)) return false;
+    } else {
+      split_points(unit_, recipe_, method_, refined_.points, split_scratch_);
+    }
     int r = 0;
     auto put = [&](const Vec3r& v) {
       if (batch == 0) dense_.resize(static_cast<std::size_t>(r + 1) * n, 0.0);

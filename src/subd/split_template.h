@@ -124,6 +124,7 @@ class SplitTemplates {
   std::array<PatchSlots, 4> child_slots_;
   std::array<std::vector<int>, 4> child_sources_;
   SplitScratch split_scratch_;
+  SplitRecipe recipe_;  // how the first run of the template being built made its refined points
   VertexRing ring_;
 };
 
