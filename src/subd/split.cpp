@@ -29,17 +29,17 @@ RefinedPoint vertex_point(const LocalMesh& m, const VertexRing& r, CreaseMethod 
 }
 
 // The point on edge k of quad q: the Catmark edge rule on its ends and the face points on both
-// sides (child point face_child[q'] of quad q'), or the midpoint of a boundary edge.
+// sides (child points 4 + q, as make_points numbers them), or the midpoint of a boundary edge.
 RefinedPoint edge_point(const LocalMesh& parent, int q, int k, const std::vector<Vec3r>& child_points,
-                        const std::vector<int>& face_child, CreaseMethod method) {
+                        CreaseMethod method) {
   const auto& f = parent.quads[q];
   const int a = f[k], b = f[(k + 1) & 3];
   const int twin = parent.across[q][k];
   EdgeStencil stencil{parent.points[a], parent.points[b], parent.point_crease[a], parent.point_crease[b],
                       parent.sharpness[q][k], {}, {}};
   if (twin >= 0) {
-    stencil.face_a = child_points[face_child[q]];
-    stencil.face_b = child_points[face_child[twin >> 2]];
+    stencil.face_a = child_points[4 + q];
+    stencil.face_b = child_points[4 + (twin >> 2)];
   } else {
     stencil.sharpness = kInfiniteSharpness;  // a boundary edge: its midpoint
   }
@@ -47,49 +47,46 @@ RefinedPoint edge_point(const LocalMesh& parent, int q, int k, const std::vector
   return catmark_edge_point(stencil, method, half_a, half_b);
 }
 
-struct Refiner {
-  const LocalMesh& parent;
-  LocalMesh& child;
-  CreaseMethod method;
-  std::vector<int>& edge_point_of;  // per directed parent edge slot 4*q+k, child point index
-  const std::vector<int>& face_child;
-  SplitRecipe* recipe;
-
-  // The child point on edge k of quad q, computed once per undirected edge.
-  int edge_child(int q, int k) {
-    int& slot = edge_point_of[4 * q + k];
-    if (slot >= 0) return slot;
-    const RefinedPoint p = edge_point(parent, q, k, child.points, face_child, method);
-    slot = child.add_point(p.position, p.crease);
-    if (const int twin = parent.across[q][k]; twin >= 0) edge_point_of[twin] = slot;
-    if (recipe) recipe->edges.push_back({q, k});
-    return slot;
-  }
-};
+// The child's points in the recipe's order, appended to `points` (and their crease data to
+// `creases` unless null): the corners' vertex points (0 .. 3), the face point of every parent
+// quad q (4 + q), then the edge points in the order of recipe.edges.
+void make_points(const LocalMesh& parent, const SplitRecipe& recipe, CreaseMethod method, SplitScratch& scratch,
+                 std::vector<Vec3r>& points, std::vector<PointCrease>* creases) {
+  const auto put = [&](const RefinedPoint& p) {
+    points.push_back(p.position);
+    if (creases) creases->push_back(p.crease);
+  };
+  for (const VertexRing& ring : recipe.corner_rings) put(vertex_point(parent, ring, method, scratch));
+  for (int q = 0; q < static_cast<int>(parent.quads.size()); ++q) put({face_point(parent, q), {}});
+  for (const auto& [q, k] : recipe.edges) put(edge_point(parent, q, k, points, method));
+}
 
 }  // namespace
 
 bool split_face(const LocalMesh& parent, int quad, CreaseMethod method, LocalMesh& child,
-                std::array<int, 4>& child_quad, SplitScratch& scratch, SplitRecipe* recipe) {
+                std::array<int, 4>& child_quad, SplitScratch& scratch, SplitRecipe* recorded) {
+  SplitRecipe& recipe = recorded ? *recorded : scratch.recipe;
   const auto corners = parent.quads[quad];
   child.clear();
-  if (recipe) recipe->edges.clear();
+  recipe.edges.clear();
+  for (int k = 0; k < 4; ++k)
+    if (!collect_ring(parent, quad, k, recipe.corner_rings[k])) return false;
 
-  std::array<int, 4> vertex_child{};
-  VertexRing& ring = scratch.ring;
-  for (int k = 0; k < 4; ++k) {
-    if (!collect_ring(parent, quad, k, ring)) return false;
-    const RefinedPoint p = vertex_point(parent, ring, method, scratch);
-    vertex_child[k] = child.add_point(p.position, p.crease);
-    if (recipe) recipe->corner_rings[k] = ring;
-  }
+  // The topology first, numbering the child's points as make_points will make them: the
+  // corner's vertex point k is point k, quad q's face point 4 + q, and each edge's point
+  // follows in the order the quads first meet it.
   const int nq = static_cast<int>(parent.quads.size());
-  std::vector<int>& face_child = scratch.face_child;
-  face_child.resize(nq);
-  for (int q = 0; q < nq; ++q) face_child[q] = child.add_point(face_point(parent, q));
-
-  scratch.edge_point.assign(4 * nq, -1);
-  Refiner refiner{parent, child, method, scratch.edge_point, face_child, recipe};
+  std::vector<int>& edge_child = scratch.edge_child;
+  edge_child.assign(4 * nq, -1);
+  const auto edge_child_of = [&](int q, int k) {
+    int& slot = edge_child[4 * q + k];
+    if (slot < 0) {
+      slot = 4 + nq + static_cast<int>(recipe.edges.size());
+      recipe.edges.push_back({q, k});
+      if (const int twin = parent.across[q][k]; twin >= 0) edge_child[twin] = slot;
+    }
+    return slot;
+  };
   for (int q = 0; q < nq; ++q) {
     const auto& f = parent.quads[q];
     for (int j = 0; j < 4; ++j) {
@@ -99,18 +96,18 @@ bool split_face(const LocalMesh& parent, int quad, CreaseMethod method, LocalMes
       if (parent.across[q][j] < 0 && !parent.boundary[q][j]) return false;
       if (parent.across[q][jp] < 0 && !parent.boundary[q][jp]) return false;
       const int corner_index = static_cast<int>(std::find(corners.begin(), corners.end(), f[j]) - corners.begin());
-      const int e_out = refiner.edge_child(q, j);
-      const int e_in = refiner.edge_child(q, jp);
+      const int e_out = edge_child_of(q, j);
+      const int e_in = edge_child_of(q, jp);
       // The child edges along the parent's edges keep their decayed sharpness; the ones
       // inside the parent face are smooth.
       const PointCrease& at = parent.point_crease[f[j]];
-      child.add_quad({vertex_child[corner_index], e_out, face_child[q], e_in},
-                     {parent.boundary[q][j], false, false, parent.boundary[q][jp]},
+      child.add_quad({corner_index, e_out, 4 + q, e_in}, {parent.boundary[q][j], false, false, parent.boundary[q][jp]},
                      {child_edge_sharpness(parent.sharpness[q][j], at, method), 0.0f, 0.0f,
                       child_edge_sharpness(parent.sharpness[q][jp], at, method)});
       if (q == quad) child_quad[j] = static_cast<int>(child.quads.size()) - 1;
     }
   }
+  make_points(parent, recipe, method, scratch, child.points, &child.point_crease);
   child.link();
   return true;
 }
@@ -118,17 +115,7 @@ bool split_face(const LocalMesh& parent, int quad, CreaseMethod method, LocalMes
 void split_points(const LocalMesh& parent, const SplitRecipe& recipe, CreaseMethod method, std::vector<Vec3r>& points,
                   SplitScratch& scratch) {
   points.clear();
-  for (const VertexRing& ring : recipe.corner_rings)
-    points.push_back(vertex_point(parent, ring, method, scratch).position);
-  const int nq = static_cast<int>(parent.quads.size());
-  std::vector<int>& face_child = scratch.face_child;
-  face_child.resize(nq);
-  for (int q = 0; q < nq; ++q) {
-    face_child[q] = static_cast<int>(points.size());
-    points.push_back(face_point(parent, q));
-  }
-  for (const auto& [q, k] : recipe.edges)
-    points.push_back(edge_point(parent, q, k, points, face_child, method).position);
+  make_points(parent, recipe, method, scratch, points, nullptr);
 }
 
 int extract_neighbourhood(const LocalMesh& src, int quad, LocalMesh& dst, SplitScratch& scratch) {

@@ -11,27 +11,27 @@
 
 namespace fdtess {
 
-// Buffers the splitter reuses from call to call, so that it allocates nothing per face.
-struct SplitScratch {
-  VertexRing ring;
-  std::vector<int> face_child, edge_point;
-  std::vector<int> remap;  // after extract_neighbourhood: each src point's index in dst, or -1
-  std::vector<Vec3r> neighbours, face_centres;
-};
-
-// The order in which split_face made a child's points: the rings of the face's corners, and
-// the parent edges (quad, edge) whose points it made, as it made them. Enough to make the same
+// How split_face makes a child's points: the rings of the face's corners, and the parent edges
+// (quad, edge) whose points it makes, in order (the point numbering is split_face's). Enough to make the same
 // points again from other points on the same topology (split_points), without its walks.
 struct SplitRecipe {
   std::array<VertexRing, 4> corner_rings;
   std::vector<std::array<int, 2>> edges;
 };
 
+// Buffers the splitter reuses from call to call, so that it allocates nothing per face.
+struct SplitScratch {
+  SplitRecipe recipe;           // split_face's, when the caller keeps none
+  std::vector<int> edge_child;  // per directed parent edge slot 4 q + k: its child point, or -1
+  std::vector<int> remap;       // after extract_neighbourhood: each src point's index in dst, or -1
+  std::vector<Vec3r> neighbours, face_centres;
+};
+
 // Refines the neighbourhood of `quad` in `parent` into `child`. child_quad[k] is the child of
 // the face at its corner k; its corner 0 is the child of that corner, its corner 1 the midpoint
 // child of edge k, corner 2 the face point, corner 3 the child of edge k-1 (OpenSubdiv's child
 // face order). The child's sharpness decays by `method`. Returns false if a corner's ring is
-// incomplete in `parent`. With `recipe`, also records how the child's points were made.
+// incomplete in `parent`. With `recipe`, the caller keeps how the child's points were made.
 bool split_face(const LocalMesh& parent, int quad, CreaseMethod method, LocalMesh& child,
                 std::array<int, 4>& child_quad, SplitScratch& scratch, SplitRecipe* recipe = nullptr);
 

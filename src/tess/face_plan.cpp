@@ -57,9 +57,9 @@ FacePlanner::FacePlanner(BoundaryMode mode, CreaseMethod method, int max_valence
   }
   stack_.reserve(8);
   ring_.reserve(static_cast<std::size_t>(max_valence));
-  scratch_.ring.reserve(static_cast<std::size_t>(max_valence));
-  scratch_.face_child.reserve(quads);
-  scratch_.edge_point.reserve(4 * quads);
+  for (VertexRing& ring : scratch_.recipe.corner_rings) ring.reserve(static_cast<std::size_t>(max_valence));
+  scratch_.recipe.edges.reserve(4 * quads);
+  scratch_.edge_child.reserve(4 * quads);
   scratch_.remap.reserve(4 + 5 * quads);
   for (auto& m : pending_) m.reserve(quads, points);
 }
