@@ -17,6 +17,13 @@ option(FDTESS_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (clang on
 option(FDTESS_CGAL_CROSS_CHECK "Check every soup built against CGAL's polygon-mesh test and build, and against the analysis" OFF)
 
 add_compile_options(-Wall -Wextra)
+# No fused multiply-adds anywhere: the kernels' AVX-512 versions could fuse (AVX-512F has them),
+# and the output must have the same bits on every processor.
+add_compile_options(-ffp-contract=off)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_compile_options(-mmemcpy-strategy=vector_loop:2048:noalign,libcall:-1:noalign
+                      -mmemset-strategy=vector_loop:2048:noalign,libcall:-1:noalign)
+endif()
 if(FDTESS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -1,12 +1,12 @@
 #include "tess/face_plan_cache.h"
 
 #include <algorithm>
-#include <cstring>
 #include <map>
 #include <mutex>
 
 #include "tess/forward_difference.h"
 #include "tess/small_patch.h"
+#include "tess/table_product.h"
 
 namespace fdtess {
 namespace {
@@ -44,44 +44,6 @@ void make_key(const LocalMesh& m, int quad, int depth, std::vector<int>& key) {
   key.push_back(quad);
   key.push_back(static_cast<int>(m.points.size()));
   for (const auto& q : m.quads) key.insert(key.end(), q.begin(), q.end());
-}
-
-// GCC's generic vectors: one 256-bit register with AVX, two 128-bit halves on the baseline. The
-// helpers take and give them by reference and are always inlined into each clone, so no call
-// passes a vector across the two clones' calling conventions.
-typedef double V4d __attribute__((vector_size(32)));
-
-inline __attribute__((always_inline)) void load4(V4d& v, const double* p) { std::memcpy(&v, p, sizeof v); }
-
-// out[r] = sum over points p of weights[r][p] * (x, y, z)[p], 8 rows per block, in the layout
-// of LinearFacePlan::weights_. In each lane the terms are added in the order of the points, and
-// no multiply-add is fused in either clone, so the machine's instruction set does not change
-// the bits.
-__attribute__((target_clones("avx2", "default")))
-void weighted_sums(const double* weights, const std::uint16_t* first_point, const std::uint16_t* last_point,
-                   int blocks, int points, const double* x, const double* y, const double* z, Vec3r* out) {
-  const std::size_t half = static_cast<std::size_t>(points) * 4;
-  for (int b = 0; b < blocks; ++b, weights += 2 * half, out += 8) {
-    V4d ax0{}, ay0{}, az0{}, ax1{}, ay1{}, az1{};
-    for (int p = first_point[b]; p < last_point[b]; ++p) {
-      const V4d px = {x[p], x[p], x[p], x[p]};
-      const V4d py = {y[p], y[p], y[p], y[p]};
-      const V4d pz = {z[p], z[p], z[p], z[p]};
-      V4d w0, w1;
-      load4(w0, weights + 4 * p);
-      load4(w1, weights + half + 4 * p);
-      ax0 += w0 * px;
-      ay0 += w0 * py;
-      az0 += w0 * pz;
-      ax1 += w1 * px;
-      ay1 += w1 * py;
-      az1 += w1 * pz;
-    }
-    for (int l = 0; l < 4; ++l) {
-      out[l] = {ax0[l], ay0[l], az0[l]};
-      out[4 + l] = {ax1[l], ay1[l], az1[l]};
-    }
-  }
 }
 
 }  // namespace
@@ -145,11 +107,11 @@ std::unique_ptr<LinearFacePlan> LinearFacePlan::tabulate(const LocalMesh& neighb
   t.first_point_.assign(blocks, static_cast<std::uint16_t>(n));
   t.last_point_.assign(blocks, 0);
   for (std::size_t r = 0; r < rows.size(); ++r) {
-    const std::size_t block = r / 8, half = r % 8 / 4, lane = r % 4;
+    const std::size_t block = r / 8, lane = r % 8;
     for (int p = 0; p < n; ++p) {
       const double w = rows[r][p];
       if (w == 0.0) continue;
-      t.weights_[((2 * block + half) * n + p) * 4 + lane] = w;
+      t.weights_[(block * n + p) * 8 + lane] = w;
       t.first_point_[block] = std::min<std::uint16_t>(t.first_point_[block], static_cast<std::uint16_t>(p));
       t.last_point_[block] = std::max<std::uint16_t>(t.last_point_[block], static_cast<std::uint16_t>(p + 1));
     }
@@ -265,18 +227,24 @@ void LinearFacePlan::apply(const double* x, const double* y, const double* z, Fa
   thread_local std::vector<Vec3r> values;  // per thread, reused
   const int blocks = static_cast<int>(first_point_.size());
   values.resize(8 * static_cast<std::size_t>(blocks));
-  weighted_sums(weights_.data(), first_point_.data(), last_point_.data(), blocks, points_, x, y, z, values.data());
+  table_product({weights_.data(), first_point_.data(), last_point_.data(), blocks, points_}, x, y, z, values.data());
 
   // As FacePlanner::plan does: room for the most a face can need, so the heap stays flat.
   out.patches.reserve(kMaxPlacedPatches);
   out.points.reserve(std::max<std::size_t>(kMaxPlacedPoints, mask_points_.size()));
   out.size = size_;
-  out.patches.clear();
+  // The sub-patches in the elements the last plan left, written over: a patch made afresh, as
+  // a temporary zeroed and then copied, took a third of this function's time.
+  out.patches.resize(patches_.size());
   out.points.clear();
   const std::uint16_t* value = value_of_.data();
+  PlacedPatch* pp = out.patches.data();
   for (const Placement& p : patches_) {
-    PlacedPatch& pp = out.patches.emplace_back(PlacedPatch{p.i0, p.j0, p.size, {}});
-    for (Vec3r& c : pp.grid) c = values[*value++];
+    pp->i0 = p.i0;
+    pp->j0 = p.j0;
+    pp->size = p.size;
+    for (Vec3r& c : pp->grid) c = values[*value++];
+    ++pp;
   }
   for (const Point& p : mask_points_) {
     const Vec3r& position = values[value[0]];

@@ -304,7 +304,6 @@ struct TessellationWorker::State {
   FacePlanner planner;
   ExtraordinaryPlans extraordinary;
   FacePlan plan;
-  ControlGrid fast_grid;
   FaceEmitter<double> emitter;
   WholePatchEmitter whole_patch;
   LatticeEmitter lattice;
@@ -335,10 +334,18 @@ void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin
   State& st = *state_;
   const FaceIndex face(static_cast<std::uint32_t>(f));
   if (st.planned_face != f) {
-    if (st.gatherer.gather_interior_regular(face, st.fast_grid)) {
+    // The grid is gathered straight into the plan's one patch: built aside and copied in, its
+    // 384 bytes were copied twice a face, a quarter of this function's time on regular faces.
+    // Where the gathering fails, the paths below make the whole plan afresh.
+    if (st.plan.patches.empty()) st.plan.patches.resize(1);
+    PlacedPatch& whole = st.plan.patches[0];
+    if (st.gatherer.gather_interior_regular(face, whole.grid)) {
       st.plan.size = tess_.lattice_size();
       st.plan.points.clear();
-      st.plan.patches.assign(1, PlacedPatch{0, 0, st.plan.size, st.fast_grid});
+      st.plan.patches.resize(1);
+      whole.i0 = 0;
+      whole.j0 = 0;
+      whole.size = st.plan.size;
     } else if (const auto served = st.extraordinary.plan(face, st.gatherer, st.neighbourhood, st.planner, st.plan);
                served != ExtraordinaryPlans::Outcome::kPlanned) {
       const int quad = st.gatherer.gather(face, st.neighbourhood, false);

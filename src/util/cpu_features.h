@@ -1,6 +1,6 @@
 #pragma once
 // What the processor offers beyond the baseline the program is built for, asked once. The hot
-// loops that use x86 intrinsics pick their AVX2 version by this, and keep a portable one.
+// loops that use x86 intrinsics pick their AVX2 or AVX-512 version by this, and keep a portable one.
 #if defined(__x86_64__) || defined(__i386__)
 #define FDTESS_X86_SIMD 1
 #endif
@@ -10,6 +10,16 @@ namespace fdtess {
 inline bool has_avx2() {
 #if FDTESS_X86_SIMD
   static const bool supported = __builtin_cpu_supports("avx2");
+  return supported;
+#else
+  return false;
+#endif
+}
+
+// AVX-512 Foundation, with the operating system saving its registers.
+inline bool has_avx512f() {
+#if FDTESS_X86_SIMD
+  static const bool supported = __builtin_cpu_supports("avx512f");
   return supported;
 #else
   return false;
