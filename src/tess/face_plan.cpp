@@ -30,16 +30,18 @@ constexpr int kCornerOffset[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
 
 // Re-indexes a control grid given in a frame turned by `turns` into the face's orientation: a
 // quarter turn about the grid's centre maps slot (a, b) to (3 - b, a). The uniform B-spline
-// basis is symmetric, so the patch is the same surface in the new parameterisation.
-ControlGrid to_face_orientation(const ControlGrid& g, int turns) {
-  ControlGrid cur = g;
+// basis is symmetric, so the patch is the same surface in the new parameterisation. The turns
+// are composed on the slots' numbers, and the points copied once, straight into `out`.
+void to_face_orientation(const ControlGrid& g, int turns, ControlGrid& out) {
+  int source[16];
+  for (int s = 0; s < 16; ++s) source[s] = s;
   for (int t = 0; t < (turns & 3); ++t) {
-    ControlGrid next;
+    int next[16];
     for (int b = 0; b < 4; ++b)
-      for (int a = 0; a < 4; ++a) next[4 * a + (3 - b)] = cur[4 * b + a];
-    cur = next;
+      for (int a = 0; a < 4; ++a) next[4 * a + (3 - b)] = source[4 * b + a];
+    std::copy(next, next + 16, source);
   }
-  return cur;
+  for (int s = 0; s < 16; ++s) out[s] = g[source[s]];
 }
 
 }  // namespace
@@ -82,7 +84,12 @@ void FacePlanner::add_patch(const Frame& frame, const ControlGrid& grid, FacePla
     mi = std::min(mi, frame.oi + a);
     mj = std::min(mj, frame.oj + b);
   }
-  out.patches.push_back({mi, mj, frame.size, to_face_orientation(grid, frame.turns)});
+  // Made in place: a patch built aside and copied in cost two more copies of its 384 bytes.
+  PlacedPatch& patch = out.patches.emplace_back();
+  patch.i0 = mi;
+  patch.j0 = mj;
+  patch.size = frame.size;
+  to_face_orientation(grid, frame.turns, patch.grid);
 }
 
 void FacePlanner::add_corner_points(const LocalMesh& mesh, int quad, const Frame& frame, FacePlan& out) {
