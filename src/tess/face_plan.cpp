@@ -84,7 +84,7 @@ void FacePlanner::add_patch(const Frame& frame, const ControlGrid& grid, FacePla
     mi = std::min(mi, frame.oi + a);
     mj = std::min(mj, frame.oj + b);
   }
-  // Made in place: a patch built aside and copied in cost two more copies of its 384 bytes.
+  // Made in place: a patch built aside and copied in cost three or more copies of its grid.
   PlacedPatch& patch = out.patches.emplace_back();
   patch.i0 = mi;
   patch.j0 = mj;

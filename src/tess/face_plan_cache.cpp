@@ -234,7 +234,7 @@ void LinearFacePlan::apply(const double* x, const double* y, const double* z, Fa
   out.points.reserve(std::max<std::size_t>(kMaxPlacedPoints, mask_points_.size()));
   out.size = size_;
   // The sub-patches in the elements the last plan left, written over: a patch made afresh, as
-  // a temporary zeroed and then copied, took a third of this function's time.
+  // a temporary zeroed and then copied, took over a third of this function's time.
   out.patches.resize(patches_.size());
   out.points.clear();
   const std::uint16_t* value = value_of_.data();

@@ -335,8 +335,10 @@ void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin
   const FaceIndex face(static_cast<std::uint32_t>(f));
   if (st.planned_face != f) {
     // The grid is gathered straight into the plan's one patch: built aside and copied in, its
-    // 384 bytes were copied twice a face, a quarter of this function's time on regular faces.
-    // Where the gathering fails, the paths below make the whole plan afresh.
+    // 384 bytes were copied twice a face, over a quarter of this function's time on a mesh of
+    // regular and irregular faces. Where the gathering fails, the paths below make the whole
+    // plan afresh; the plan shrinks to one patch only for a regular face, since a table's plan
+    // that grew it back would make its patches anew.
     if (st.plan.patches.empty()) st.plan.patches.resize(1);
     PlacedPatch& whole = st.plan.patches[0];
     if (st.gatherer.gather_interior_regular(face, whole.grid)) {
