@@ -16,30 +16,44 @@ typedef double V4d __attribute__((vector_size(32)));
 
 inline __attribute__((always_inline)) void load4(V4d& v, const double* p) { std::memcpy(&v, p, sizeof v); }
 
+// The sums of two vectors of rows (w0's and w1's), a vector per coordinate: each version's
+// inner loop, for its own vector type.
+template <class V>
+struct RowSums {
+  static constexpr int kLanes = sizeof(V) / sizeof(double);
+  V x0{}, y0{}, z0{}, x1{}, y1{}, z1{};
+
+  // px, py, pz: the point's coordinates in every lane.
+  inline __attribute__((always_inline)) void add(const V& w0, const V& w1, const V& px, const V& py, const V& pz) {
+    x0 += w0 * px;
+    y0 += w0 * py;
+    z0 += w0 * pz;
+    x1 += w1 * px;
+    y1 += w1 * py;
+    z1 += w1 * pz;
+  }
+  // The rows of w0 to out[0 .. kLanes), those of w1 to out[kLanes .. 2 kLanes).
+  inline __attribute__((always_inline)) void store(Vec3r* out) const {
+    for (int l = 0; l < kLanes; ++l) {
+      out[l] = {x0[l], y0[l], z0[l]};
+      out[kLanes + l] = {x1[l], y1[l], z1[l]};
+    }
+  }
+};
+
 __attribute__((target_clones("avx2", "default")))
 void product_by_blocks(const TableWeights& table, const double* x, const double* y, const double* z, Vec3r* out) {
   const std::size_t block_size = static_cast<std::size_t>(table.points) * 8;
   const double* weights = table.weights;
   for (int b = 0; b < table.blocks; ++b, weights += block_size, out += 8) {
-    V4d ax0{}, ay0{}, az0{}, ax1{}, ay1{}, az1{};
+    RowSums<V4d> sums;
     for (int p = table.first_point[b]; p < table.last_point[b]; ++p) {
-      const V4d px = {x[p], x[p], x[p], x[p]};
-      const V4d py = {y[p], y[p], y[p], y[p]};
-      const V4d pz = {z[p], z[p], z[p], z[p]};
       V4d w0, w1;
       load4(w0, weights + 8 * p);
       load4(w1, weights + 8 * p + 4);
-      ax0 += w0 * px;
-      ay0 += w0 * py;
-      az0 += w0 * pz;
-      ax1 += w1 * px;
-      ay1 += w1 * py;
-      az1 += w1 * pz;
+      sums.add(w0, w1, V4d{x[p], x[p], x[p], x[p]}, V4d{y[p], y[p], y[p], y[p]}, V4d{z[p], z[p], z[p], z[p]});
     }
-    for (int l = 0; l < 4; ++l) {
-      out[l] = {ax0[l], ay0[l], az0[l]};
-      out[4 + l] = {ax1[l], ay1[l], az1[l]};
-    }
+    sums.store(out);
   }
 }
 
@@ -62,30 +76,22 @@ void product_by_pairs_of_blocks(const TableWeights& table, const double* x, cons
   const double* weights = table.weights;
   int b = 0;
   for (; b + 1 < table.blocks; b += 2, weights += 2 * block_size, out += 16) {
-    V8d ax0{}, ay0{}, az0{}, ax1{}, ay1{}, az1{};
+    RowSums<V8d> sums;
     const int first = std::min(table.first_point[b], table.first_point[b + 1]);
     const int last = std::max(table.last_point[b], table.last_point[b + 1]);
     for (int p = first; p < last; ++p) {
-      const V8d px = {x[p], x[p], x[p], x[p], x[p], x[p], x[p], x[p]};
-      const V8d py = {y[p], y[p], y[p], y[p], y[p], y[p], y[p], y[p]};
-      const V8d pz = {z[p], z[p], z[p], z[p], z[p], z[p], z[p], z[p]};
       V8d w0, w1;
       load8(w0, weights + 8 * p);
       load8(w1, weights + block_size + 8 * p);
       // In registers: GCC would otherwise load each weight vector again for every coordinate,
       // and the loads, not the arithmetic, would set the pace.
       __asm__("" : "+v"(w0), "+v"(w1));
-      ax0 += w0 * px;
-      ay0 += w0 * py;
-      az0 += w0 * pz;
-      ax1 += w1 * px;
-      ay1 += w1 * py;
-      az1 += w1 * pz;
+      const V8d px = {x[p], x[p], x[p], x[p], x[p], x[p], x[p], x[p]};
+      const V8d py = {y[p], y[p], y[p], y[p], y[p], y[p], y[p], y[p]};
+      const V8d pz = {z[p], z[p], z[p], z[p], z[p], z[p], z[p], z[p]};
+      sums.add(w0, w1, px, py, pz);
     }
-    for (int l = 0; l < 8; ++l) {
-      out[l] = {ax0[l], ay0[l], az0[l]};
-      out[8 + l] = {ax1[l], ay1[l], az1[l]};
-    }
+    sums.store(out);
   }
   if (b == table.blocks) return;
   const TableWeights last_block{weights, table.first_point + b, table.last_point + b, 1, table.points};
