@@ -77,10 +77,9 @@ class LinearFacePlan {
   std::vector<Point> mask_points_;
   // The values the plan needs, once each: sibling sub-patches share most of their control
   // points. value_of_[16 p + m] is grid slot m of patch p; the mask points follow, 3 each
-  // (position, along, across). Each value is a row of weights, one per point, in the blocks of
-  // 8 rows of table_product.h: block b's weight of point p for row 8 b + l is at
-  // weights_[(b points_ + p) 8 + l]. Block b's weights are zero outside points
-  // [first_point_[b], last_point_[b]). Rows past the last value are zero.
+  // (position, along, across). Each value is a row of weights, one per point, in the layout of
+  // table_product.h (blocks of 8 rows, each zero outside [first_point_[b], last_point_[b])).
+  // Rows past the last value are zero.
   std::vector<std::uint16_t> value_of_;
   std::vector<double> weights_;
   std::vector<std::uint16_t> first_point_, last_point_;
