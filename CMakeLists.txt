@@ -50,9 +50,10 @@ target_include_directories(fdtess_core SYSTEM PUBLIC ${CGAL_INCLUDE_DIRS})
 target_include_directories(fdtess_core SYSTEM PRIVATE ${draco_INCLUDE_DIRS})
 target_link_libraries(fdtess_core PUBLIC nlohmann_json::nlohmann_json TBB::tbb Threads::Threads
                       PRIVATE draco::draco_static)
-# The row kernels take square roots of sums of squares, never negative: without errno to set,
-# sqrt is one instruction and the per-sample loop has no call-out branch.
-set_source_files_properties(src/tess/row_kernel.cpp src/tess/four_row_kernel.cpp PROPERTIES COMPILE_OPTIONS
+# The row kernels and the sampled sub-patches take square roots of sums of squares, never
+# negative: without errno to set, sqrt is one instruction, four square roots can share a vector,
+# and the per-sample loop has no call-out branch.
+set_source_files_properties(src/tess/row_kernel.cpp src/tess/four_row_kernel.cpp src/tess/small_patch.cpp PROPERTIES COMPILE_OPTIONS
                             -fno-math-errno)
 # CGAL's is_polygon_soup_a_polygon_mesh repeats the control mesh's own analysis and takes a third
 # of the time to build a large mesh: it runs in the sanitizer and fuzzing builds, whose job is

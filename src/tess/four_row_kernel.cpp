@@ -73,7 +73,7 @@ FDTESS_INLINE void store_normals(const Across& u, const Across& v, Vec3r* const*
 
 // The samples go in blocks: all of a block's tangents du first, then dv with the normals. The
 // whole state (the position's, du's and dv's differences, three vectors each) would not fit in
-// the sixteen vector registers, and spilling it costs more than storing du once per sample.
+// AVX2's sixteen vector registers, and spilling it costs more than storing du once per sample.
 constexpr int kTangentBlock = 64;
 
 // The four rows' output arrays as locals: read through the caller's array of pointers, they
@@ -127,7 +127,7 @@ FDTESS_INLINE bool normals_of(const RowDifferences* const rows[4], int count, Ve
 
 }  // namespace
 
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 bool fd_four_rows(const RowDifferences* const rows[4], int count, Vec3r* const positions[4],
                   Vec3r* const* normals) {
   positions_of(rows, count, positions);

@@ -95,7 +95,7 @@ FDTESS_INLINE void finish_normals(V4* cross, int count, Vec3r* normals) {
 
 }  // namespace
 
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 void fd_row(const RowDifferences& d, int skip, int count, Vec3r* positions, Vec3r* normals, RowDifferences* next) {
   V4 p, p1, p2, p3;
   load(p, d.position[0]);
@@ -264,12 +264,12 @@ FDTESS_INLINE void step_lanes(RowStarts& rows, bool tangents) {
 }
 }  // namespace
 
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 void step_rows(RowStarts& rows, bool tangents) {
   step_lanes(rows, tangents);
 }
 
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 void copy_and_step_rows(RowStarts& rows, bool tangents, RowDifferences& current) {
   copy_lanes(current.position, rows.d[0].position, 4);
   copy_lanes(current.du, rows.d[0].du, 3);
@@ -277,7 +277,7 @@ void copy_and_step_rows(RowStarts& rows, bool tangents, RowDifferences& current)
   step_lanes(rows, tangents);
 }
 
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 void start_patch_rows(const Vec3r* grid, int size, bool tangents, RowStarts& rows) {
   const LaneMaps& d = difference_maps_of(size);
   // Outer loop's starts: column a's k-th difference in v (q) and its slope's (r).

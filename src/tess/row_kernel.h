@@ -4,10 +4,12 @@
 // tangents), with the unit normal cross(du, dv) of every sample.
 //
 // Two kernels that give the same bits: `fd_row` keeps each 3-vector in one SIMD register
-// (x, y, z and a zero lane) and is compiled for AVX2 and for the baseline, picked at load time;
+// (x, y, z and a zero lane) and is compiled for AVX-512 (x86-64-v4: 32 vector registers instead
+// of 16, so fewer spills), for AVX2 and for the baseline, picked at load time;
 // `fd_row_reference` is the plain scalar loop, the specification the other is tested against.
-// Both do the same IEEE operations in the same order, and neither is built with fused
-// multiply-add, so they agree to the bit on every machine.
+// Both do the same IEEE operations in the same order, and neither fuses a multiply and an add
+// (the build has -ffp-contract=off, so the AVX-512 clone's FMA instructions go unused), so they
+// agree to the bit on every machine.
 #include "tess/forward_difference.h"
 
 namespace fdtess {

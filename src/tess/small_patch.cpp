@@ -73,15 +73,43 @@ inline __attribute__((always_inline)) void store_with_slack(const V4d& v, Vec3r*
   std::memcpy(static_cast<void*>(out), &v, sizeof v);
 }
 
-// normalized(cross(du, dv)) of util/vec3.h, in the lanes: the cross product's products and
-// differences as fd_row takes them (one shuffle of each tangent), the squared length summed
-// x, y, z, and zero where the length is not positive. The same operations, so the same bits.
-inline __attribute__((always_inline)) void unit_normal(const V4d& du, const V4d& dv, V4d& out) {
+// cross(du, dv) of util/vec3.h in the lanes: its products and differences as fd_row takes them
+// (one shuffle of each tangent), so the same bits.
+inline __attribute__((always_inline)) void cross_product(const V4d& du, const V4d& dv, V4d& out) {
   const V4d c_zxy = du * FDTESS_SHUFFLE(dv, 1, 2, 0, 3) - FDTESS_SHUFFLE(du, 1, 2, 0, 3) * dv;
-  const V4d c = FDTESS_SHUFFLE(c_zxy, 1, 2, 0, 3);
-  const V4d squared = c * c;
-  const double len = __builtin_sqrt(squared[0] + squared[1] + squared[2]);
-  out = len > 0 ? c * (1.0 / len) : V4d{0, 0, 0, 0};
+  out = FDTESS_SHUFFLE(c_zxy, 1, 2, 0, 3);
+}
+
+// normalized() of util/vec3.h of the row's raw cross products c[0 .. n), to normals[i] from
+// i = skip on: the squared lengths summed x, y, z, and zero where the length is not positive.
+// Four points share one vector square root and one divide (a transpose puts their x, y and z
+// in one vector each); one at a time, the square roots and divides bound this loop. The same
+// operations, so the same bits.
+template <int n>
+inline __attribute__((always_inline)) void store_unit_normals(const V4d (&c)[n], int skip, Vec3r* normals) {
+  constexpr int kGrouped = n >= 4 ? 4 : n;  // the points in the one group of four
+  const V4d& c0 = c[0];
+  const V4d& c1 = c[kGrouped > 1 ? 1 : 0];
+  const V4d& c2 = c[kGrouped > 2 ? 2 : 0];
+  const V4d& c3 = c[kGrouped > 3 ? 3 : 0];
+  const V4d xz01 = FDTESS_SHUFFLE2(c0, c1, 0, 4, 2, 6), yw01 = FDTESS_SHUFFLE2(c0, c1, 1, 5, 3, 7);
+  const V4d xz23 = FDTESS_SHUFFLE2(c2, c3, 0, 4, 2, 6), yw23 = FDTESS_SHUFFLE2(c2, c3, 1, 5, 3, 7);
+  const V4d x = FDTESS_SHUFFLE2(xz01, xz23, 0, 1, 4, 5), z = FDTESS_SHUFFLE2(xz01, xz23, 2, 3, 6, 7);
+  const V4d y = FDTESS_SHUFFLE2(yw01, yw23, 0, 1, 4, 5);
+  const V4d squared = x * x + y * y + z * z;
+  const V4d len = V4d{__builtin_sqrt(squared[0]), __builtin_sqrt(squared[1]), __builtin_sqrt(squared[2]),
+                      __builtin_sqrt(squared[3])};
+  const V4d inv = 1.0 / len;
+#pragma GCC unroll 4
+  for (int i = 0; i < kGrouped; ++i)
+    if (i >= skip) store_with_slack(len[i] > 0 ? c[i] * inv[i] : V4d{0, 0, 0, 0}, normals + i);
+#pragma GCC unroll 4
+  for (int i = kGrouped; i < n; ++i) {
+    if (i < skip) continue;
+    const V4d sq = c[i] * c[i];
+    const double length = __builtin_sqrt(sq[0] + sq[1] + sq[2]);
+    store_with_slack(length > 0 ? c[i] * (1.0 / length) : V4d{0, 0, 0, 0}, normals + i);
+  }
 }
 
 // The values at rows first_row .. last_row, from point skip[r] on in row r: first the four
@@ -106,8 +134,10 @@ inline __attribute__((always_inline)) void sample_rows(const Vec3r* grid, int fi
     const V4d* const columns[4] = {&column[0], &column[1], &column[2], &column[3]};
     const V4d* const slopes[4] = {&slope[0], &slope[1], &slope[2], &slope[3]};
     const std::size_t row = j * stride;
+    V4d cross[n];  // the raw normals, a unit vector at a skipped point
 #pragma GCC unroll 5
     for (int i = 0; i < n; ++i) {
+      cross[i] = V4d{1, 0, 0, 0};
       if (i < skip[j]) continue;
       V4d v;
       weighted(basis.value[i], columns, v);
@@ -116,20 +146,17 @@ inline __attribute__((always_inline)) void sample_rows(const Vec3r* grid, int fi
       V4d du, dv;
       weighted(basis.slope[i], columns, du);
       weighted(basis.value[i], slopes, dv);
-      if (normals) {
-        V4d normal;
-        unit_normal(du, dv, normal);
-        store_with_slack(normal, normals + row + i);
-      }
+      cross_product(du, dv, cross[i]);
       if constexpr (kTangents) {
         store_with_slack(du, along + row + i);
         store_with_slack(dv, across + row + i);
       }
     }
+    if (normals) store_unit_normals<n>(cross, skip[j], normals + row);
   }
 }
 
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 void sample_sub_patch(const Vec3r* grid, int size, int first_row, int last_row, const int* skip,
                       Vec3r* positions, Vec3r* normals, std::size_t stride) {
   if (size == 1) sample_rows<1, false>(grid, first_row, last_row, skip, positions, normals, nullptr, nullptr, stride);
@@ -139,7 +166,7 @@ void sample_sub_patch(const Vec3r* grid, int size, int first_row, int last_row, 
 
 // Every lattice point of a whole face of at most kMaxSampledPatchSize quads a side, in rows of
 // size + 1, with the tangents when `along` is not null.
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 void sample_lattice(const Vec3r* grid, int size, Vec3r* positions, Vec3r* normals, Vec3r* along, Vec3r* across) {
   const int skip[kMaxPoints] = {};
   const std::size_t n = static_cast<std::size_t>(size) + 1;
