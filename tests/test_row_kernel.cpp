@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "tess/face_emitter.h"
@@ -108,7 +109,26 @@ TEST(RowKernel, WritesNothingPastItsSlack) {
 // Four rows side by side against fd_row one row at a time: the same bits for every sample,
 // with and without normals, including rows whose tangents are parallel at a sample (a zero
 // normal in one lane among unit ones) and rows whose tangents are zero throughout.
-TEST(FourRowKernel, GivesFdRowsBitsInEveryLane) {
+// Each version fd_four_rows picks from is held to the same specification; a version this
+// processor cannot run reports itself skipped.
+class FourRowKernel : public ::testing::TestWithParam<FourRowVersion> {
+ protected:
+  void SetUp() override {
+    if (!runs_here(GetParam())) GTEST_SKIP() << "this processor does not run this version";
+  }
+  bool four_rows(const RowDifferences* const rows[4], int count, Vec3r* const positions[4],
+                 Vec3r* const* normals) const {
+    return fd_four_rows(GetParam(), rows, count, positions, normals);
+  }
+};
+
+INSTANTIATE_TEST_SUITE_P(Versions, FourRowKernel,
+                         ::testing::Values(FourRowVersion::kTangentsInBlocks, FourRowVersion::kInRegisters),
+                         [](const ::testing::TestParamInfo<FourRowVersion>& info) {
+                           return info.param == FourRowVersion::kInRegisters ? "InRegisters" : "TangentsInBlocks";
+                         });
+
+TEST_P(FourRowKernel, GivesFdRowsBitsInEveryLane) {
   std::mt19937 rng(23);
   for (int count : {1, 2, 3, 5, 64, 65, 257}) {
     for (bool with_normals : {true, false}) {
@@ -132,7 +152,7 @@ TEST(FourRowKernel, GivesFdRowsBitsInEveryLane) {
         fd_row(rows[r], 0, count, p1[r].data(), with_normals ? n1[r].data() : nullptr);
       }
       const RowDifferences* const starts[4] = {&rows[0], &rows[1], &rows[2], &rows[3]};
-      EXPECT_FALSE(fd_four_rows(starts, count, positions, with_normals ? normals : nullptr))
+      EXPECT_FALSE(four_rows(starts, count, positions, with_normals ? normals : nullptr))
           << "row 3 has no normal at all, and without normals nothing is promised";
       for (int r = 0; r < 4; ++r) {
         int position_mismatches = 0, normal_mismatches = 0;
@@ -170,7 +190,7 @@ struct FourRowOutputs {
 
 // fd_four_rows promises unit normals (SampleSpan::unit_normals) exactly when every length was
 // positive and finite.
-TEST(FourRowKernel, PromisesUnitNormalsOnlyWhenEveryLengthIsPositiveAndFinite) {
+TEST_P(FourRowKernel, PromisesUnitNormalsOnlyWhenEveryLengthIsPositiveAndFinite) {
   std::mt19937 rng(31);
   RowDifferences rows[4] = {random_start(rng), random_start(rng), random_start(rng), random_start(rng)};
   const RowDifferences* const starts[4] = {&rows[0], &rows[1], &rows[2], &rows[3]};
@@ -178,7 +198,7 @@ TEST(FourRowKernel, PromisesUnitNormalsOnlyWhenEveryLengthIsPositiveAndFinite) {
   FourRowOutputs out(kCount + kRowKernelSlack);
   Vec3r* const* positions = out.positions;
   Vec3r* const* normals = out.normals;
-  EXPECT_TRUE(fd_four_rows(starts, kCount, positions, normals)) << "random tangents";
+  EXPECT_TRUE(four_rows(starts, kCount, positions, normals)) << "random tangents";
   // One parallel sample in one row.
   RowDifferences parallel = rows[2];
   parallel.du[0] = {1, 0, 0, 0};
@@ -187,17 +207,17 @@ TEST(FourRowKernel, PromisesUnitNormalsOnlyWhenEveryLengthIsPositiveAndFinite) {
   parallel.dv[1] = {0, 1, 0, 0};
   parallel.dv[2] = parallel.dv[3] = {};
   const RowDifferences* const with_parallel[4] = {&rows[0], &rows[1], &parallel, &rows[3]};
-  EXPECT_FALSE(fd_four_rows(with_parallel, kCount, positions, normals)) << "a zero normal at sample 9";
-  EXPECT_TRUE(fd_four_rows(with_parallel, 9, positions, normals)) << "the samples before it";
+  EXPECT_FALSE(four_rows(with_parallel, kCount, positions, normals)) << "a zero normal at sample 9";
+  EXPECT_TRUE(four_rows(with_parallel, 9, positions, normals)) << "the samples before it";
   // Tangents so long that the squared length overflows: the normal is not unit.
   RowDifferences huge = rows[1];
   huge.du[0] = {1e160, 0, 0, 0};
   huge.dv[0] = {0, 1e160, 0, 0};
   const RowDifferences* const with_huge[4] = {&huge, &rows[1], &rows[2], &rows[3]};
-  EXPECT_FALSE(fd_four_rows(with_huge, 1, positions, normals)) << "an infinite length";
+  EXPECT_FALSE(four_rows(with_huge, 1, positions, normals)) << "an infinite length";
 }
 
-TEST(FourRowKernel, WritesNothingPastItsSlack) {
+TEST_P(FourRowKernel, WritesNothingPastItsSlack) {
   std::mt19937 rng(6);
   RowDifferences rows[4] = {random_start(rng), random_start(rng), random_start(rng), random_start(rng)};
   const RowDifferences* const starts[4] = {&rows[0], &rows[1], &rows[2], &rows[3]};
@@ -205,12 +225,59 @@ TEST(FourRowKernel, WritesNothingPastItsSlack) {
   FourRowOutputs out(kCount + kRowKernelSlack + 2);
   std::vector<Vec3r>* p = out.p;
   std::vector<Vec3r>* n = out.n;
-  fd_four_rows(starts, kCount, out.positions, out.normals);
+  four_rows(starts, kCount, out.positions, out.normals);
   for (int r = 0; r < 4; ++r)
     for (std::size_t k = kCount + kRowKernelSlack; k < p[r].size(); ++k) {
       EXPECT_TRUE(same_bits(p[r][k], Vec3r{7, 7, 7})) << "row " << r << ", " << k;
       EXPECT_TRUE(same_bits(n[r][k], Vec3r{7, 7, 7})) << "row " << r << ", " << k;
     }
+}
+
+// One step of a patch's row starts as row_kernel.h specifies it, member by member: d[0] +=
+// d[1], d[1] += d[2], d[2] += d[3], the tangents only when `tangents`, and dv's d[3] (zero)
+// not added.
+void reference_step(RowStarts& s, bool tangents) {
+  const auto add = [](Lane4& a, const Lane4& b) {
+    a.x += b.x;
+    a.y += b.y;
+    a.z += b.z;
+    a.w += b.w;
+  };
+  for (int k = 0; k < 3; ++k) {
+    for (int m = 0; m < 4; ++m) add(s.d[k].position[m], s.d[k + 1].position[m]);
+    if (!tangents) continue;
+    for (int m = 0; m < 3; ++m) add(s.d[k].du[m], s.d[k + 1].du[m]);
+    if (k < 2)
+      for (int m = 0; m < 4; ++m) add(s.d[k].dv[m], s.d[k + 1].dv[m]);
+  }
+}
+
+// The rows' starts stepped several rows at once, their members in registers, against the
+// specification's one step at a time: the same bits for every row handed out and for the
+// starts left behind, with and without tangents.
+TEST(RowStarts, SteppedSeveralRowsAtOnceGiveTheBitsOfOneStepAtATime) {
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> coordinate(-10, 10);
+  Vec3r grid[16];
+  for (Vec3r& p : grid) p = {coordinate(rng), coordinate(rng), coordinate(rng)};
+  for (bool tangents : {true, false}) {
+    for (int count : {1, 2, 3, 4, 7}) {
+      RowStarts together, alone;
+      start_patch_rows(grid, 8, tangents, together);
+      alone = together;
+      RowDifferences rows[7];
+      copy_and_step_rows(together, tangents, rows, count);
+      for (int r = 0; r < count; ++r) {
+        SCOPED_TRACE("row " + std::to_string(r) + " of " + std::to_string(count));
+        expect_same_state(rows[r], alone.d[0], tangents);
+        reference_step(alone, tangents);
+      }
+      for (int k = 0; k < 4; ++k) expect_same_state(together.d[k], alone.d[k], tangents);
+      step_rows(together, tangents, count);
+      for (int r = 0; r < count; ++r) reference_step(alone, tangents);
+      for (int k = 0; k < 4; ++k) expect_same_state(together.d[k], alone.d[k], tangents);
+    }
+  }
 }
 
 // Records every sample of a face, through runs (the production path) or one by one.

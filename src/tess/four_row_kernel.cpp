@@ -5,6 +5,7 @@
 
 #include "tess/lane_vectors.h"
 #include "tess/row_kernel.h"
+#include "util/cpu_features.h"
 
 namespace fdtess {
 namespace {
@@ -71,9 +72,10 @@ FDTESS_INLINE void store_normals(const Across& u, const Across& v, Vec3r* const*
   scatter(V4(I4(x * inv) & positive), V4(I4(y * inv) & positive), V4(I4(z * inv) & positive), normals, k);
 }
 
-// The samples go in blocks: all of a block's tangents du first, then dv with the normals. The
-// whole state (the position's, du's and dv's differences, three vectors each) would not fit in
-// AVX2's sixteen vector registers, and spilling it costs more than storing du once per sample.
+// With sixteen vector registers (AVX2, the baseline) the samples go in blocks: all of a
+// block's tangents du first, then dv with the normals. The whole state (the position's, du's
+// and dv's differences, three vectors each) would not fit, and spilling it costs more than
+// storing du once per sample. With thirty-two (x86-64-v4) it fits, and one pass is faster.
 constexpr int kTangentBlock = 64;
 
 // The four rows' output arrays as locals: read through the caller's array of pointers, they
@@ -96,6 +98,7 @@ FDTESS_INLINE void positions_of(const RowDifferences* const rows[4], int count, 
   }
 }
 
+template <FourRowVersion kVersion>
 FDTESS_INLINE bool normals_of(const RowDifferences* const rows[4], int count, Vec3r* const out[4]) {
   Across u = gather(rows, &RowDifferences::du, 0), u1 = gather(rows, &RowDifferences::du, 1);
   const Across u2 = gather(rows, &RowDifferences::du, 2);
@@ -103,20 +106,31 @@ FDTESS_INLINE bool normals_of(const RowDifferences* const rows[4], int count, Ve
   Across v2 = gather(rows, &RowDifferences::dv, 2);
   const Across v3 = gather(rows, &RowDifferences::dv, 3);
   const Outputs o(out);
-  Across du[kTangentBlock];
   V4 check = {0, 0, 0, 0};
-  for (int first = 0; first < count; first += kTangentBlock) {
-    const int m = count - first < kTangentBlock ? count - first : kTangentBlock;
-    for (int k = 0; k < m; ++k) {
-      du[k] = u;
+  if constexpr (kVersion == FourRowVersion::kInRegisters) {
+    for (int k = 0; k < count; ++k) {
+      store_normals(u, v, o.row, k, check);
       step(u, u1);
       step(u1, u2);
-    }
-    for (int k = 0; k < m; ++k) {
-      store_normals(du[k], v, o.row, first + k, check);
       step(v, v1);
       step(v1, v2);
       step(v2, v3);
+    }
+  } else {
+    Across du[kTangentBlock];
+    for (int first = 0; first < count; first += kTangentBlock) {
+      const int m = count - first < kTangentBlock ? count - first : kTangentBlock;
+      for (int k = 0; k < m; ++k) {
+        du[k] = u;
+        step(u, u1);
+        step(u1, u2);
+      }
+      for (int k = 0; k < m; ++k) {
+        store_normals(du[k], v, o.row, first + k, check);
+        step(v, v1);
+        step(v1, v2);
+        step(v2, v3);
+      }
     }
   }
   // Each lane sums at most count values near 1: finite unless one was NaN (or overflowed: a
@@ -125,13 +139,47 @@ FDTESS_INLINE bool normals_of(const RowDifferences* const rows[4], int count, Ve
   return check[0] < inf && check[1] < inf && check[2] < inf && check[3] < inf;
 }
 
+template <FourRowVersion kVersion>
+FDTESS_INLINE bool four_rows(const RowDifferences* const rows[4], int count, Vec3r* const positions[4],
+                             Vec3r* const* normals) {
+  positions_of(rows, count, positions);
+  return normals != nullptr && normals_of<kVersion>(rows, count, normals);
+}
+
+__attribute__((target_clones("avx2", "default")))
+bool four_rows_in_blocks(const RowDifferences* const rows[4], int count, Vec3r* const positions[4],
+                         Vec3r* const* normals) {
+  return four_rows<FourRowVersion::kTangentsInBlocks>(rows, count, positions, normals);
+}
+
+#if FDTESS_X86_SIMD
+__attribute__((target("arch=x86-64-v4")))
+bool four_rows_in_registers(const RowDifferences* const rows[4], int count, Vec3r* const positions[4],
+                            Vec3r* const* normals) {
+  return four_rows<FourRowVersion::kInRegisters>(rows, count, positions, normals);
+}
+#endif
+
 }  // namespace
 
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+bool runs_here(FourRowVersion version) {
+  return version == FourRowVersion::kTangentsInBlocks || has_x86_64_v4();
+}
+
+bool fd_four_rows(FourRowVersion version, const RowDifferences* const rows[4], int count,
+                  Vec3r* const positions[4], Vec3r* const* normals) {
+#if FDTESS_X86_SIMD
+  if (version == FourRowVersion::kInRegisters) return four_rows_in_registers(rows, count, positions, normals);
+#endif
+  return four_rows_in_blocks(rows, count, positions, normals);
+}
+
 bool fd_four_rows(const RowDifferences* const rows[4], int count, Vec3r* const positions[4],
                   Vec3r* const* normals) {
-  positions_of(rows, count, positions);
-  return normals != nullptr && normals_of(rows, count, normals);
+#if FDTESS_X86_SIMD
+  if (has_x86_64_v4()) return four_rows_in_registers(rows, count, positions, normals);
+#endif
+  return four_rows_in_blocks(rows, count, positions, normals);
 }
 
 }  // namespace fdtess

@@ -61,7 +61,7 @@ void LatticeEmitter::place_patch(const PlacedPatch& patch, int row_begin, int ro
   }
   start_patch_rows(patch.grid.data(), n, normals_, starts_);
   const int first = std::max(patch.j0, row_begin), last = std::min(patch.j0 + n, row_end - 1);
-  for (int j = patch.j0; j < first; ++j) step_rows(starts_, normals_);
+  if (first > patch.j0) step_rows(starts_, normals_, first - patch.j0);
   // Consecutive rows whose part starts at the same point (the patch's first, or the one after
   // a left neighbour's border) go to fd_four_rows together.
   int held = 0, held_start = i0;
@@ -73,7 +73,7 @@ void LatticeEmitter::place_patch(const PlacedPatch& patch, int row_begin, int ro
     }
     if (count >= kMinGroupedRun) {
       // Stepped past the patch's last row too: harmless, starts_ is set up afresh per patch.
-      copy_and_step_rows(starts_, normals_, group_[held++]);
+      copy_and_step_rows(starts_, normals_, &group_[held++], 1);
       held_start = start;
       if (held == 4) {
         flush_group(patch, j - 3, held, start);

@@ -7,6 +7,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <utility>
 
 namespace fdtess {
 namespace {
@@ -234,47 +235,56 @@ FDTESS_INLINE void combine(V4& out, const V4* w, const V4* in) {
   out = w[0] * in[0] + w[1] * in[1] + w[2] * in[2] + w[3] * in[3];
 }
 
-FDTESS_INLINE void add_lanes(Lane4* a, const Lane4* b, int count) {
-  for (int k = 0; k < count; ++k) {
-    V4 x, y;
-    load(x, a[k]);
-    load(y, b[k]);
-    x += y;
-    save(a[k], x);
-  }
+// Member `s` of a row's differences, counted through position[4], du[3], dv[4].
+constexpr int kMembers = 11;
+FDTESS_INLINE Lane4& member(RowDifferences& d, int s) {
+  return s < 4 ? d.position[s] : s < 7 ? d.du[s - 4] : d.dv[s - 7];
 }
 
-FDTESS_INLINE void copy_lanes(Lane4* to, const Lane4* from, int count) {
-  for (int k = 0; k < count; ++k) {
-    V4 x;
-    load(x, from[k]);
-    save(to[k], x);
+// Member `kMember` of rows.d[0 .. 4), `count` steps in registers, its value before each step
+// copied to out[r] (out may be null); `stepped` false copies without stepping. The positions'
+// and du's differences are cubic (d[2] += d[3]); dv's are quadratic (d[3].dv is zero and not
+// added).
+template <int kMember>
+FDTESS_INLINE void step_member(RowStarts& rows, bool stepped, RowDifferences* out, int count) {
+  constexpr bool kCubic = kMember < 7;
+  V4 d0, d1, d2, d3{};
+  load(d0, member(rows.d[0], kMember));
+  load(d1, member(rows.d[1], kMember));
+  load(d2, member(rows.d[2], kMember));
+  if (kCubic) load(d3, member(rows.d[3], kMember));
+  for (int r = 0; r < count; ++r) {
+    if (out != nullptr) save(member(out[r], kMember), d0);
+    if (!stepped) continue;
+    d0 += d1;
+    d1 += d2;
+    if (kCubic) d2 += d3;
   }
+  if (!stepped) return;
+  save(member(rows.d[0], kMember), d0);
+  save(member(rows.d[1], kMember), d1);
+  if (kCubic) save(member(rows.d[2], kMember), d2);
 }
 
-FDTESS_INLINE void step_lanes(RowStarts& rows, bool tangents) {
-  for (int k = 0; k < 3; ++k) {
-    RowDifferences& a = rows.d[k];
-    const RowDifferences& b = rows.d[k + 1];
-    add_lanes(a.position, b.position, 4);
-    if (!tangents) continue;
-    add_lanes(a.du, b.du, 3);
-    if (k < 2) add_lanes(a.dv, b.dv, 4);  // d[3].dv is zero: the slopes in v are quadratic
-  }
+template <int... kMember>
+FDTESS_INLINE void step_members(RowStarts& rows, bool tangents, RowDifferences* out, int count,
+                                std::integer_sequence<int, kMember...>) {
+  (step_member<kMember>(rows, kMember < 4 || tangents, out, count), ...);
 }
+
 }  // namespace
 
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
-void step_rows(RowStarts& rows, bool tangents) {
-  step_lanes(rows, tangents);
+void step_rows(RowStarts& rows, bool tangents, int count) {
+  // One row at a time is the common case (the lattice buffer's rows): its loop unrolled.
+  if (count == 1) step_members(rows, tangents, nullptr, 1, std::make_integer_sequence<int, kMembers>{});
+  else step_members(rows, tangents, nullptr, count, std::make_integer_sequence<int, kMembers>{});
 }
 
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
-void copy_and_step_rows(RowStarts& rows, bool tangents, RowDifferences& current) {
-  copy_lanes(current.position, rows.d[0].position, 4);
-  copy_lanes(current.du, rows.d[0].du, 3);
-  copy_lanes(current.dv, rows.d[0].dv, 4);
-  step_lanes(rows, tangents);
+void copy_and_step_rows(RowStarts& rows, bool tangents, RowDifferences* out, int count) {
+  if (count == 1) step_members(rows, tangents, out, 1, std::make_integer_sequence<int, kMembers>{});
+  else step_members(rows, tangents, out, count, std::make_integer_sequence<int, kMembers>{});
 }
 
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))

@@ -44,17 +44,16 @@ struct RowStarts {
 // tangents are left zero when `tangents` is false.
 void start_patch_rows(const Vec3r* grid, int size, bool tangents, RowStarts& rows);
 
-// Moves `rows` to the next row: d[0] += d[1], d[1] += d[2], d[2] += d[3], member by member
-// (only the positions when `tangents` is false). d[3].dv must be zero, as start_patch_rows
-// leaves it (a bicubic's slope in v is quadratic in v), and is not added.
-void step_rows(RowStarts& rows, bool tangents);
-// The same, having first copied the current row's differences, rows.d[0], to `current`: a row
-// the four-row kernel will run. The copy goes lane by lane in the step's vector width: a plain
-// assignment compiles to `rep movsq`, whose start-up cost, once per row, was half of run_rows'
-// own time (perf annotate), and lane copies compiled outside the AVX2 clone move 16 bytes at a
-// time (56 instructions a row).
-void copy_and_step_rows(RowStarts& rows, bool tangents, RowDifferences& current);
-
+// Moves `rows` on by `count` rows: each time d[0] += d[1], d[1] += d[2], d[2] += d[3], member by
+// member (only the positions when `tangents` is false). d[3].dv must be zero, as
+// start_patch_rows leaves it (a bicubic's slope in v is quadratic in v), and is not added.
+void step_rows(RowStarts& rows, bool tangents, int count = 1);
+// The same, having first copied the current row's differences, rows.d[0], to out[r] before
+// the r-th step: rows the four-row kernel will run. Each member's four differences stay in
+// registers through the `count` steps, so the starts are loaded and stored once, not once a
+// row: stepped one row at a time in memory, the rows' starts were an eighth of the torus's
+// time (perf annotate), bound by their stores.
+void copy_and_step_rows(RowStarts& rows, bool tangents, RowDifferences* out, int count);
 // fd_row writes each position and normal as one 32-byte store whose last 8 bytes fall on the
 // next element, so its outputs need this many Vec3r of room after the last sample.
 inline constexpr int kRowKernelSlack = 1;
@@ -76,6 +75,16 @@ void fd_row(const RowDifferences& d, int skip, int count, Vec3r* positions, Vec3
 // had a positive, finite length (so that none is zero: SampleSpan::unit_normals).
 bool fd_four_rows(const RowDifferences* const rows[4], int count, Vec3r* const positions[4],
                   Vec3r* const* normals);
+
+// The versions fd_four_rows chooses from, for the tests that hold them to the same bits.
+enum class FourRowVersion {
+  kTangentsInBlocks,  // a block's tangents du stored first, then dv and the normals (AVX2, baseline)
+  kInRegisters,       // the whole state in registers, one pass (x86-64-v4's 32 vector registers)
+};
+bool runs_here(FourRowVersion version);
+// Requires runs_here(version).
+bool fd_four_rows(FourRowVersion version, const RowDifferences* const rows[4], int count,
+                  Vec3r* const positions[4], Vec3r* const* normals);
 
 // The same samples by the plain scalar loop, from `d`'s current one, leaving `d` after the
 // last; no slack needed.

@@ -7,6 +7,7 @@
 // Three of the four rows wait in a buffer while the first goes out, so the buffer is a fixed
 // one, for rows of up to kMaxSamples (lattices up to depth 10: 192 KiB): the tessellator's memory
 // stays the same whatever the depth. Longer rows are left to FaceEmitter.
+#include <algorithm>
 #include <cstddef>
 #include <stdexcept>
 #include <vector>
@@ -54,21 +55,13 @@ void WholePatchEmitter::emit(const PlacedPatch& patch, int row_begin, int row_en
     if (normals_) normal_rows_.resize(4 * kStride);
   }
   start_patch_rows(patch.grid.data(), n, normals_, starts_);
-  int held = 0, first_held = row_begin;
-  for (int j = 0; j < row_end; ++j) {
-    if (j < row_begin) {
-      if (j < n) step_rows(starts_, normals_);
-      continue;
-    }
-    // On the last row the step is wasted, but harmless: starts_ is set up afresh per patch.
-    copy_and_step_rows(starts_, normals_, rows_[held++]);
-    if (held == 4) {
-      flush(first_held, held, n + 1, out);
-      held = 0;
-      first_held = j + 1;
-    }
+  if (const int skipped = std::min(row_begin, n); skipped > 0) step_rows(starts_, normals_, skipped);
+  for (int first = row_begin; first < row_end; first += 4) {
+    const int held = std::min(4, row_end - first);
+    // After the last row the step is wasted, but harmless: starts_ is set up afresh per patch.
+    copy_and_step_rows(starts_, normals_, rows_, held);
+    flush(first, held, n + 1, out);
   }
-  flush(first_held, held, n + 1, out);
 }
 
 template <class Out>

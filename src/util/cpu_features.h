@@ -26,4 +26,17 @@ inline bool has_avx512f() {
 #endif
 }
 
+// The x86-64-v4 level (AVX-512 F, BW, CD, DQ and VL), which code built for
+// target("arch=x86-64-v4") needs.
+inline bool has_x86_64_v4() {
+#if FDTESS_X86_SIMD
+  static const bool supported = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+                                __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512dq") &&
+                                __builtin_cpu_supports("avx512vl");
+  return supported;
+#else
+  return false;
+#endif
+}
+
 }  // namespace fdtess
