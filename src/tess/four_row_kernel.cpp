@@ -59,6 +59,7 @@ FDTESS_INLINE void step(Across& a, const Across& b) {
 // the same values there). Adds len times its reciprocal to `check`: about 1 where the length
 // is positive and finite, NaN where it is zero, infinite or NaN (0 * inf, inf * 0), which
 // stays NaN.
+template <bool kMasked>
 FDTESS_INLINE void store_normals(const Across& u, const Across& v, Vec3r* const* normals, int k, V4& check) {
   const V4 x = u.y * v.z - u.z * v.y;
   const V4 y = u.z * v.x - u.x * v.z;
@@ -67,9 +68,13 @@ FDTESS_INLINE void store_normals(const Across& u, const Across& v, Vec3r* const*
   const V4 len = V4{__builtin_sqrt(squared[0]), __builtin_sqrt(squared[1]), __builtin_sqrt(squared[2]),
                     __builtin_sqrt(squared[3])};
   const V4 inv = 1.0 / len;
-  const I4 positive = len > 0;
   check += len * inv;
-  scatter(V4(I4(x * inv) & positive), V4(I4(y * inv) & positive), V4(I4(z * inv) & positive), normals, k);
+  if constexpr (kMasked) {
+    const I4 positive = len > 0;
+    scatter(V4(I4(x * inv) & positive), V4(I4(y * inv) & positive), V4(I4(z * inv) & positive), normals, k);
+  } else {
+    scatter(x * inv, y * inv, z * inv, normals, k);
+  }
 }
 
 // With sixteen vector registers (AVX2, the baseline) the samples go in blocks: all of a
@@ -98,7 +103,9 @@ FDTESS_INLINE void positions_of(const RowDifferences* const rows[4], int count, 
   }
 }
 
-template <FourRowVersion kVersion>
+// kMasked: a zero length gives a zero normal. Unmasked it gives NaN, which `check` catches,
+// and the caller runs the rows again masked; the masks cost four of the loop's instructions.
+template <FourRowVersion kVersion, bool kMasked>
 FDTESS_INLINE bool normals_of(const RowDifferences* const rows[4], int count, Vec3r* const out[4]) {
   Across u = gather(rows, &RowDifferences::du, 0), u1 = gather(rows, &RowDifferences::du, 1);
   const Across u2 = gather(rows, &RowDifferences::du, 2);
@@ -109,7 +116,7 @@ FDTESS_INLINE bool normals_of(const RowDifferences* const rows[4], int count, Ve
   V4 check = {0, 0, 0, 0};
   if constexpr (kVersion == FourRowVersion::kInRegisters) {
     for (int k = 0; k < count; ++k) {
-      store_normals(u, v, o.row, k, check);
+      store_normals<kMasked>(u, v, o.row, k, check);
       step(u, u1);
       step(u1, u2);
       step(v, v1);
@@ -126,7 +133,7 @@ FDTESS_INLINE bool normals_of(const RowDifferences* const rows[4], int count, Ve
         step(u1, u2);
       }
       for (int k = 0; k < m; ++k) {
-        store_normals(du[k], v, o.row, first + k, check);
+        store_normals<true>(du[k], v, o.row, first + k, check);
         step(v, v1);
         step(v1, v2);
         step(v2, v3);
@@ -143,7 +150,13 @@ template <FourRowVersion kVersion>
 FDTESS_INLINE bool four_rows(const RowDifferences* const rows[4], int count, Vec3r* const positions[4],
                              Vec3r* const* normals) {
   positions_of(rows, count, positions);
-  return normals != nullptr && normals_of<kVersion>(rows, count, normals);
+  if (normals == nullptr) return false;
+  if constexpr (kVersion == FourRowVersion::kTangentsInBlocks) {
+    return normals_of<kVersion, true>(rows, count, normals);
+  } else {
+    // Where a length is not positive and finite, the unmasked pass wrote NaN somewhere.
+    return normals_of<kVersion, false>(rows, count, normals) || normals_of<kVersion, true>(rows, count, normals);
+  }
 }
 
 __attribute__((target_clones("avx2", "default")))
