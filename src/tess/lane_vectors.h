@@ -30,4 +30,17 @@ FDTESS_INLINE void store(Vec3r* out, const V4& v) { std::memcpy(static_cast<void
 #define FDTESS_SHUFFLE2(v, w, a, b, c, d) __builtin_shuffle(v, w, ::fdtess::lanes::I4{a, b, c, d})
 #endif
 
+// The lengths of four 3-vectors (lane w left out), one per lane of `len`: x, y and z of the four
+// transposed into one vector each, the squared lengths summed x, y, z as util/vec3.h's dot,
+// then their square roots (one vector instruction in a file built without errno for sqrt).
+FDTESS_INLINE void lengths_of_four(const V4& c0, const V4& c1, const V4& c2, const V4& c3, V4& len) {
+  const V4 xz01 = FDTESS_SHUFFLE2(c0, c1, 0, 4, 2, 6), yw01 = FDTESS_SHUFFLE2(c0, c1, 1, 5, 3, 7);
+  const V4 xz23 = FDTESS_SHUFFLE2(c2, c3, 0, 4, 2, 6), yw23 = FDTESS_SHUFFLE2(c2, c3, 1, 5, 3, 7);
+  const V4 x = FDTESS_SHUFFLE2(xz01, xz23, 0, 1, 4, 5), z = FDTESS_SHUFFLE2(xz01, xz23, 2, 3, 6, 7);
+  const V4 y = FDTESS_SHUFFLE2(yw01, yw23, 0, 1, 4, 5);
+  const V4 squared = x * x + y * y + z * z;
+  len = V4{__builtin_sqrt(squared[0]), __builtin_sqrt(squared[1]), __builtin_sqrt(squared[2]),
+           __builtin_sqrt(squared[3])};
+}
+
 }  // namespace fdtess::lanes

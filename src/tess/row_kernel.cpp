@@ -62,13 +62,8 @@ FDTESS_INLINE void skip_positions(V4& p, V4& p1, V4& p2, const V4& p3, int count
 // square roots and reciprocals in one vector each. Clears the lanes of `positive` whose length
 // is not positive: their normals written here are not yet right (see finish_normals).
 FDTESS_INLINE void finish_four(const V4* c, int count, Vec3r* normals, I4& positive) {
-  const V4 xz01 = FDTESS_SHUFFLE2(c[0], c[1], 0, 4, 2, 6), yw01 = FDTESS_SHUFFLE2(c[0], c[1], 1, 5, 3, 7);
-  const V4 xz23 = FDTESS_SHUFFLE2(c[2], c[3], 0, 4, 2, 6), yw23 = FDTESS_SHUFFLE2(c[2], c[3], 1, 5, 3, 7);
-  const V4 x = FDTESS_SHUFFLE2(xz01, xz23, 0, 1, 4, 5), z = FDTESS_SHUFFLE2(xz01, xz23, 2, 3, 6, 7);
-  const V4 y = FDTESS_SHUFFLE2(yw01, yw23, 0, 1, 4, 5);
-  const V4 squared = x * x + y * y + z * z;
-  const V4 len = V4{__builtin_sqrt(squared[0]), __builtin_sqrt(squared[1]), __builtin_sqrt(squared[2]),
-                    __builtin_sqrt(squared[3])};
+  V4 len;
+  lengths_of_four(c[0], c[1], c[2], c[3], len);
   const V4 inv = 1.0 / len;
   store(normals, c[0] * inv[0]);
   if (count > 1) store(normals + 1, c[1] * inv[1]);

@@ -82,9 +82,9 @@ inline __attribute__((always_inline)) void cross_product(const V4d& du, const V4
 
 // normalized() of util/vec3.h of the row's raw cross products c[0 .. n), to normals[i] from
 // i = skip on: the squared lengths summed x, y, z, and zero where the length is not positive.
-// Four points share one vector square root and one divide (a transpose puts their x, y and z
-// in one vector each); one at a time, the square roots and divides bound this loop. The same
-// operations, so the same bits.
+// Four points share one vector square root and one divide (lengths_of_four, lane_vectors.h);
+// one at a time, the square roots and divides bound this loop. The same operations, so the
+// same bits.
 template <int n>
 inline __attribute__((always_inline)) void store_unit_normals(const V4d (&c)[n], int skip, Vec3r* normals) {
   constexpr int kGrouped = n >= 4 ? 4 : n;  // the points in the one group of four
@@ -92,13 +92,8 @@ inline __attribute__((always_inline)) void store_unit_normals(const V4d (&c)[n],
   const V4d& c1 = c[kGrouped > 1 ? 1 : 0];
   const V4d& c2 = c[kGrouped > 2 ? 2 : 0];
   const V4d& c3 = c[kGrouped > 3 ? 3 : 0];
-  const V4d xz01 = FDTESS_SHUFFLE2(c0, c1, 0, 4, 2, 6), yw01 = FDTESS_SHUFFLE2(c0, c1, 1, 5, 3, 7);
-  const V4d xz23 = FDTESS_SHUFFLE2(c2, c3, 0, 4, 2, 6), yw23 = FDTESS_SHUFFLE2(c2, c3, 1, 5, 3, 7);
-  const V4d x = FDTESS_SHUFFLE2(xz01, xz23, 0, 1, 4, 5), z = FDTESS_SHUFFLE2(xz01, xz23, 2, 3, 6, 7);
-  const V4d y = FDTESS_SHUFFLE2(yw01, yw23, 0, 1, 4, 5);
-  const V4d squared = x * x + y * y + z * z;
-  const V4d len = V4d{__builtin_sqrt(squared[0]), __builtin_sqrt(squared[1]), __builtin_sqrt(squared[2]),
-                      __builtin_sqrt(squared[3])};
+  V4d len;
+  lanes::lengths_of_four(c0, c1, c2, c3, len);
   const V4d inv = 1.0 / len;
 #pragma GCC unroll 4
   for (int i = 0; i < kGrouped; ++i)
