@@ -4,8 +4,8 @@
 // tangents), with the unit normal cross(du, dv) of every sample.
 //
 // Two kernels that give the same bits: `fd_row` keeps each 3-vector in one SIMD register
-// (x, y, z and a zero lane) and is compiled for AVX-512 (x86-64-v4: 32 vector registers instead
-// of 16, so fewer spills), for AVX2 and for the baseline, picked at load time;
+// (x, y, z and a zero lane) and is compiled for AVX-512 (x86-64-v4), for AVX2 and for the
+// baseline, picked at load time;
 // `fd_row_reference` is the plain scalar loop, the specification the other is tested against.
 // Both do the same IEEE operations in the same order, and neither fuses a multiply and an add
 // (the build has -ffp-contract=off, so the AVX-512 clone's FMA instructions go unused), so they
@@ -54,6 +54,7 @@ void step_rows(RowStarts& rows, bool tangents, int count = 1);
 // row: stepped one row at a time in memory, the rows' starts were an eighth of the torus's
 // time (perf annotate), bound by their stores.
 void copy_and_step_rows(RowStarts& rows, bool tangents, RowDifferences* out, int count);
+
 // fd_row writes each position and normal as one 32-byte store whose last 8 bytes fall on the
 // next element, so its outputs need this many Vec3r of room after the last sample.
 inline constexpr int kRowKernelSlack = 1;
