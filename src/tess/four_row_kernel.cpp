@@ -189,10 +189,9 @@ bool fd_four_rows(FourRowVersion version, const RowDifferences* const rows[4], i
 
 bool fd_four_rows(const RowDifferences* const rows[4], int count, Vec3r* const positions[4],
                   Vec3r* const* normals) {
-#if FDTESS_X86_SIMD
-  if (has_x86_64_v4()) return four_rows_in_registers(rows, count, positions, normals);
-#endif
-  return four_rows_in_blocks(rows, count, positions, normals);
+  const FourRowVersion fastest =
+      runs_here(FourRowVersion::kInRegisters) ? FourRowVersion::kInRegisters : FourRowVersion::kTangentsInBlocks;
+  return fd_four_rows(fastest, rows, count, positions, normals);
 }
 
 }  // namespace fdtess

@@ -267,19 +267,24 @@ FDTESS_INLINE void step_members(RowStarts& rows, bool tangents, RowDifferences* 
   (step_member<kMember>(rows, kMember < 4 || tangents, out, count), ...);
 }
 
+// Every member; one row at a time is the common case (the lattice buffer's rows), its loop
+// unrolled.
+FDTESS_INLINE void step_all_members(RowStarts& rows, bool tangents, RowDifferences* out, int count) {
+  constexpr auto kAll = std::make_integer_sequence<int, kMembers>{};
+  if (count == 1) step_members(rows, tangents, out, 1, kAll);
+  else step_members(rows, tangents, out, count, kAll);
+}
+
 }  // namespace
 
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 void step_rows(RowStarts& rows, bool tangents, int count) {
-  // One row at a time is the common case (the lattice buffer's rows): its loop unrolled.
-  if (count == 1) step_members(rows, tangents, nullptr, 1, std::make_integer_sequence<int, kMembers>{});
-  else step_members(rows, tangents, nullptr, count, std::make_integer_sequence<int, kMembers>{});
+  step_all_members(rows, tangents, nullptr, count);
 }
 
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 void copy_and_step_rows(RowStarts& rows, bool tangents, RowDifferences* out, int count) {
-  if (count == 1) step_members(rows, tangents, out, 1, std::make_integer_sequence<int, kMembers>{});
-  else step_members(rows, tangents, out, count, std::make_integer_sequence<int, kMembers>{});
+  step_all_members(rows, tangents, out, count);
 }
 
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
