@@ -21,3 +21,8 @@ find_package(benchmark REQUIRED)
 add_executable(tessellate tessellate.cpp)
 target_include_directories(tessellate SYSTEM PRIVATE ${OSD_INCLUDE_DIR})
 target_link_libraries(tessellate PRIVATE fdtess_core ${OSD_CPU_LIBRARY} benchmark::benchmark)
+
+# The row kernels alone, each version of the four-row kernel by name (bench/kernels.cpp): the
+# versions the tessellator does not pick on this processor are timed too.
+add_executable(kernels kernels.cpp)
+target_link_libraries(kernels PRIVATE fdtess_core benchmark::benchmark)
