@@ -133,7 +133,7 @@ FDTESS_INLINE bool normals_of(const RowDifferences* const rows[4], int count, Ve
         step(u1, u2);
       }
       for (int k = 0; k < m; ++k) {
-        store_normals<true>(du[k], v, o.row, first + k, check);
+        store_normals<kMasked>(du[k], v, o.row, first + k, check);
         step(v, v1);
         step(v1, v2);
         step(v2, v3);
@@ -151,12 +151,8 @@ FDTESS_INLINE bool four_rows(const RowDifferences* const rows[4], int count, Vec
                              Vec3r* const* normals) {
   positions_of(rows, count, positions);
   if (normals == nullptr) return false;
-  if constexpr (kVersion == FourRowVersion::kTangentsInBlocks) {
-    return normals_of<kVersion, true>(rows, count, normals);
-  } else {
-    // Where a length is not positive and finite, the unmasked pass wrote NaN somewhere.
-    return normals_of<kVersion, false>(rows, count, normals) || normals_of<kVersion, true>(rows, count, normals);
-  }
+  // Where a length is not positive and finite, the unmasked pass wrote NaN somewhere.
+  return normals_of<kVersion, false>(rows, count, normals) || normals_of<kVersion, true>(rows, count, normals);
 }
 
 __attribute__((target_clones("avx2", "default")))
