@@ -366,7 +366,8 @@ TEST(WholePatchEmitter, GivesFaceEmittersRowsForEveryBand) {
       Recorder<true> reference(size);
       reference.with_normals = with_normals;
       FaceEmitter<double>(with_normals).emit(plan, reference);
-      WholePatchEmitter emitter(with_normals);
+      FourRowBuffers buffers;
+      WholePatchEmitter emitter(with_normals, buffers);
       for (int begin = 0; begin <= size; ++begin)
         for (int end = begin + 1; end <= size + 1; end += (size > 8 ? 7 : 1)) {
           RowRecorder rows(size);

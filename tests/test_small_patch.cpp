@@ -57,7 +57,8 @@ TEST(SmallPatch, SamplesAWholeFaceWhereItsForwardDifferencesDoToRounding) {
     for (int trial = 0; trial < 50; ++trial) {
       const FacePlan plan = whole_patch_plan(size, random_grid(rng));
       Rows fd(size);
-      WholePatchEmitter(true).emit(plan.patches[0], 0, size + 1, fd);
+      FourRowBuffers buffers;
+      WholePatchEmitter(true, buffers).emit(plan.patches[0], 0, size + 1, fd);
       const int n = size + 1;
       std::vector<Vec3r> positions(n * n + kRowKernelSlack), normals(n * n + kRowKernelSlack);
       sample_whole_patch_rows(plan.patches[0], positions.data(), normals.data());
@@ -102,7 +103,8 @@ TEST(SmallPatch, EvaluatesASubPatchsRowsFromAnyPointOnAtAnyStride) {
     const ControlGrid grid = random_grid(rng);
     const int n = size + 1, stride = n + 3;
     Rows fd(size);
-    WholePatchEmitter(true).emit({0, 0, size, grid}, 0, n, fd);
+    FourRowBuffers buffers;
+    WholePatchEmitter(true, buffers).emit({0, 0, size, grid}, 0, n, fd);
     std::vector<Vec3r> whole(n * n + kRowKernelSlack), whole_normals(n * n + kRowKernelSlack);
     if (size <= kMaxSampledPatchSize) sample_whole_patch_rows({0, 0, size, grid}, whole.data(), whole_normals.data());
     for (int first = 0; first < n; ++first)

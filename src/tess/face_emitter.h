@@ -42,6 +42,15 @@ namespace fdtess {
 // differences (the Duck at depth 7, the OpenSubdiv car at depth 6); of 1 or 2, fewer.
 inline constexpr int kMaxStatelessPatchSize = 2;
 
+// With an `Out` that also has
+//   out.four_runs(i, j, rows, count)  (samples i .. i+count-1 of rows j .. j+3, rows[r]'s from
+//                                     its current sample on; row_slots.h)
+// the patches that the next four rows cross whole, with runs of at least kMinFourRowRun
+// samples, go four rows at a time through fd_four_rows, which gives fd_row's bits: the same
+// samples as one row at a time. Where two such patches share a border sample, the later one's
+// four rows are written first, so the first patch's sample stands, as it does row by row.
+inline constexpr int kMinFourRowRun = 9;
+
 template <class T>
 class FaceEmitter {
  public:
@@ -66,6 +75,7 @@ class FaceEmitter {
     T h;
     RowStarts rows;  // runs only: the row's start differences, stepped along v
                      // (set up by start_patch_rows, row_kernel.h)
+    int four_rows_through;  // the last row emit_four_rows gave it and stepped it past, or -1
   };
   // The per-sample path's state of a patch, kept apart so that the runs' states stay small.
   struct ColumnState {
@@ -75,6 +85,9 @@ class FaceEmitter {
 
   template <class Out>
   static constexpr bool kRuns = std::is_same_v<T, double> && requires(Out& o, const RowDifferences& d) { o.run(0, 0, d, 0, 0); };
+  template <class Out>
+  static constexpr bool kFourRuns =
+      kRuns<Out> && requires(Out& o, const RowDifferences* const rows[4]) { o.four_runs(0, 0, rows, 0); };
 
   void start_columns(const PatchState& s, ColumnState& c) const;
   void step_columns(ColumnState& c) const;
@@ -83,6 +96,9 @@ class FaceEmitter {
   // Row j of an evaluated patch, from lattice position first_i on.
   template <class Out>
   void emit_evaluated_row(const PlacedPatch& p, int j, int first_i, Out& out) const;
+  // Rows j .. j+3 of the live patches that cross all four with long enough runs.
+  template <class Out>
+  void emit_four_rows(int j, Out& out);
   // A whole-face patch stays differenced, as WholePatchEmitter differences it.
   static bool evaluated(const PlacedPatch& p, int face_size) {
     return std::is_same_v<T, double> && p.size <= kMaxStatelessPatchSize && p.size < face_size;
@@ -106,6 +122,7 @@ class FaceEmitter {
   std::vector<const PlacedPatch*> order_;
   std::vector<std::size_t> by_first_row_;  // order_ indices by first row
   std::vector<Live> live_;                 // the current row's patches, in the order of order_
+  RowDifferences four_[4];                 // emit_four_rows's rows
 };
 
 template <class T>
@@ -149,26 +166,26 @@ void FaceEmitter<T>::emit_row(const PatchState& s, const ColumnState* c, int j, 
     // The run starts after the samples a patch to the left already gave (at most its border).
     const int skip = std::max(first_i - i0, 0);
     if (skip <= n) out.run(i0 + skip, j, s.rows.d[0], skip, n + 1 - skip);
-    return;
-  }
-  Vec3<T> q[4], r[4];
-  for (int a = 0; a < 4; ++a) q[a] = c->column[a].f;
-  const auto cq = bspline_coefficients(q);
-  CubicFd<T> pos = cubic_start(cq, s.h);
-  QuadraticFd<T> du{};
-  CubicFd<T> dv{};
-  if (derivatives_) {
-    for (int a = 0; a < 4; ++a) r[a] = c->slope[a].f;
-    du = derivative_start(cq, s.h);
-    dv = cubic_start(bspline_coefficients(r), s.h);
-  }
-  for (int i = 0;; ++i) {
-    if (i0 + i >= first_i) out.sample(i0 + i, j, pos.f, du.f, dv.f);
-    if (i == n) break;
-    pos.step();
+  } else {
+    Vec3<T> q[4], r[4];
+    for (int a = 0; a < 4; ++a) q[a] = c->column[a].f;
+    const auto cq = bspline_coefficients(q);
+    CubicFd<T> pos = cubic_start(cq, s.h);
+    QuadraticFd<T> du{};
+    CubicFd<T> dv{};
     if (derivatives_) {
-      du.step();
-      dv.step();
+      for (int a = 0; a < 4; ++a) r[a] = c->slope[a].f;
+      du = derivative_start(cq, s.h);
+      dv = cubic_start(bspline_coefficients(r), s.h);
+    }
+    for (int i = 0;; ++i) {
+      if (i0 + i >= first_i) out.sample(i0 + i, j, pos.f, du.f, dv.f);
+      if (i == n) break;
+      pos.step();
+      if (derivatives_) {
+        du.step();
+        dv.step();
+      }
     }
   }
 }
@@ -192,6 +209,22 @@ void FaceEmitter<T>::emit_evaluated_row(const PlacedPatch& p, int j, int first_i
     sample.position = positions[i];
     if (derivatives_) sample.normal = normals[i];
     out.point(p.i0 + i, j, sample);
+  }
+}
+
+template <class T>
+template <class Out>
+void FaceEmitter<T>::emit_four_rows(int j, Out& out) {
+  for (auto entry = live_.rbegin(); entry != live_.rend(); ++entry) {
+    const PlacedPatch& p = *entry->patch;
+    if (entry->slot == kNoState || p.j0 + p.size < j + 3 || p.size + 1 < kMinFourRowRun) continue;
+    PatchState& s = states_[entry->slot];
+    if (j == p.j0) start_patch_rows(p.grid.data(), p.size, derivatives_, s.rows);
+    // After the patch's last row the step is wasted, but harmless: the patch leaves.
+    copy_and_step_rows(s.rows, derivatives_, four_, 4);
+    const RowDifferences* const rows[4] = {&four_[0], &four_[1], &four_[2], &four_[3]};
+    out.four_runs(p.i0, j, rows, p.size + 1);
+    s.four_rows_through = j + 3;
   }
 }
 
@@ -236,6 +269,7 @@ void FaceEmitter<T>::emit(const FacePlan& plan, Out& out, int row_begin, int row
         PatchState& s = states_[entry.slot];
         s.patch = order_[k];
         s.h = T(1.0 / s.patch->size);
+        s.four_rows_through = -1;
         if constexpr (!kRuns<Out>)
           if (columns_.size() < states_.size()) columns_.resize(states_.size());
       }
@@ -243,6 +277,8 @@ void FaceEmitter<T>::emit(const FacePlan& plan, Out& out, int row_begin, int row
                                     [](const Live& x, const Live& y) { return x.order < y.order; }),
                    entry);
     }
+    if constexpr (kFourRuns<Out>)
+      if (wanted && (j - row_begin) % 4 == 0 && j + 4 <= row_end) emit_four_rows(j, out);
     int cursor = 0;
     for (const Live& entry : live_) {
       const PlacedPatch& p = *entry.patch;
@@ -257,16 +293,17 @@ void FaceEmitter<T>::emit(const FacePlan& plan, Out& out, int row_begin, int row
       PatchState& s = states_[entry.slot];
       ColumnState* c = nullptr;
       if constexpr (!kRuns<Out>) c = &columns_[entry.slot];
-      if (j == p.j0) {
+      const bool given = s.four_rows_through >= j;  // and started and stepped
+      if (j == p.j0 && !given) {
         if constexpr (kRuns<Out>) start_patch_rows(p.grid.data(), p.size, derivatives_, s.rows);
         else start_columns(s, *c);
       }
       if (wanted && p.i0 + p.size >= cursor) {
         fill_points(j, cursor, p.i0);
-        emit_row(s, c, j, cursor, out);
+        if (!given) emit_row(s, c, j, cursor, out);
         cursor = p.i0 + p.size + 1;
       }
-      if (j < p.j0 + p.size) {
+      if (j < p.j0 + p.size && !given) {
         if constexpr (kRuns<Out>) step_rows(s.rows, derivatives_);
         else step_columns(*c);
       }

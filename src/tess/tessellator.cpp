@@ -16,6 +16,7 @@
 #include "tess/small_patch.h"
 #include "tess/whole_patch_emitter.h"
 #include "tess/parallel_tessellation.h"
+#include "tess/row_slots.h"
 #include "util/error.h"
 
 namespace fdtess {
@@ -290,7 +291,7 @@ struct TessellationWorker::State {
         planner(o.boundary, t.crease_method_, max_valence),
         extraordinary(*t.plan_cache_, t.face_depth_, t.layout_counts_.get()),
         emitter(o.normals),
-        whole_patch(o.normals),
+        whole_patch(o.normals, four_rows),
         lattice(o.normals),
         normals(o.normals) {
     neighbourhood.reserve(neighbourhood_quads(max_valence), neighbourhood_points(max_valence));
@@ -305,6 +306,7 @@ struct TessellationWorker::State {
   ExtraordinaryPlans extraordinary;
   FacePlan plan;
   FaceEmitter<double> emitter;
+  FourRowBuffers four_rows;  // before the emitters that hold it
   WholePatchEmitter whole_patch;
   LatticeEmitter lattice;
   SpanArrays spans;
@@ -383,6 +385,10 @@ void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin
   } else if (!st.uvs && LatticeEmitter::takes(st.plan)) {
     RowsToSink rows{sink, id, st.plan.size + 1};
     st.lattice.emit(st.plan, row_begin, row_end, rows);
+  } else if (!st.uvs && RowSlots<RowsToSink>::takes(st.plan)) {
+    RowsToSink rows{sink, id, st.plan.size + 1};
+    RowSlots<RowsToSink> slots(st.four_rows, st.normals, rows);
+    st.emitter.emit(st.plan, slots, row_begin, row_end);
   } else if (!st.uvs) {
     SpanBuffer<false> buffer(sink, st.normals, nullptr, nullptr, st.spans);
     buffer.begin(id);
@@ -396,6 +402,10 @@ void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin
   } else if (LatticeEmitter::takes(st.plan)) {
     TexturedRowsToSink rows{sink, id, st.plan.size + 1, *st.uvs, *st.borrowed};
     st.lattice.emit(st.plan, row_begin, row_end, rows);
+  } else if (RowSlots<TexturedRowsToSink>::takes(st.plan)) {
+    TexturedRowsToSink rows{sink, id, st.plan.size + 1, *st.uvs, *st.borrowed};
+    RowSlots<TexturedRowsToSink> slots(st.four_rows, st.normals, rows);
+    st.emitter.emit(st.plan, slots, row_begin, row_end);
   } else {
     SpanBuffer<true> buffer(sink, st.normals, st.uvs.get(), st.borrowed.get(), st.spans);
     buffer.begin(id);

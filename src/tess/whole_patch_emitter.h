@@ -5,23 +5,24 @@
 // samples are FaceEmitter's to the bit, for any band of rows.
 //
 // Three of the four rows wait in a buffer while the first goes out, so the buffer is a fixed
-// one, for rows of up to kMaxSamples (lattices up to depth 10: 192 KiB): the tessellator's memory
-// stays the same whatever the depth. Longer rows are left to FaceEmitter.
+// one (four_row_buffers.h), for rows of up to kMaxSamples (lattices up to depth 10): the
+// tessellator's memory stays the same whatever the depth. Longer rows are left to FaceEmitter.
 #include <algorithm>
 #include <cstddef>
 #include <stdexcept>
 #include <vector>
 
 #include "tess/face_plan.h"
+#include "tess/four_row_buffers.h"
 #include "tess/row_kernel.h"
 
 namespace fdtess {
 
 class WholePatchEmitter {
  public:
-  static constexpr int kMaxSamples = 1025;
+  static constexpr int kMaxSamples = FourRowBuffers::kMaxSamples;
 
-  explicit WholePatchEmitter(bool normals) : normals_(normals) {}
+  WholePatchEmitter(bool normals, FourRowBuffers& buffers) : normals_(normals), buffers_(buffers) {}
 
   // Whether emit() takes the face of this plan.
   static bool takes(const FacePlan& plan) { return is_whole_patch(plan) && plan.size < kMaxSamples; }
@@ -38,10 +39,8 @@ class WholePatchEmitter {
   template <class Out>
   void flush(int first_row, int held, int length, Out& out);
 
-  static constexpr std::size_t kStride = kMaxSamples + kRowKernelSlack;
-
   bool normals_;
-  std::vector<Vec3r> positions_, normal_rows_;  // 4 rows of kStride, allocated on first use
+  FourRowBuffers& buffers_;
   RowDifferences rows_[4];
   RowStarts starts_;
 };
@@ -50,10 +49,6 @@ template <class Out>
 void WholePatchEmitter::emit(const PlacedPatch& patch, int row_begin, int row_end, Out& out) {
   const int n = patch.size;
   if (n + 1 > kMaxSamples) throw std::logic_error("a row too long for the four-row buffer");
-  if (positions_.empty()) {
-    positions_.resize(4 * kStride);
-    if (normals_) normal_rows_.resize(4 * kStride);
-  }
   start_patch_rows(patch.grid.data(), n, normals_, starts_);
   if (const int skipped = std::min(row_begin, n); skipped > 0) step_rows(starts_, normals_, skipped);
   for (int first = row_begin; first < row_end; first += 4) {
@@ -69,8 +64,8 @@ void WholePatchEmitter::flush(int first_row, int held, int length, Out& out) {
   Vec3r* positions[4];
   Vec3r* normals[4];
   for (int r = 0; r < 4; ++r) {
-    positions[r] = positions_.data() + r * kStride;
-    normals[r] = normals_ ? normal_rows_.data() + r * kStride : nullptr;
+    positions[r] = buffers_.positions(r);
+    normals[r] = normals_ ? buffers_.normals(r) : nullptr;
   }
   bool unit = false;  // the rows left over for fd_row make no promise
   if (held == 4) {
