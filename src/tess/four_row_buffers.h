@@ -1,21 +1,23 @@
 #pragma once
-// Four rows of samples, positions and normals, of up to kMaxSamples each: where the emitters
-// that forward-difference four rows at a time (WholePatchEmitter, and FaceEmitter through
-// RowSlots) keep the rows ahead while the first goes out. A worker emits one face at a time, so
-// one set serves both. It is allocated with the worker, 192 KiB whatever the depth, so the heap
-// is the same at every depth; its pages are left untouched until rows are written, so a run
-// that writes only short rows is resident only for those.
+// Four rows of samples, positions and normals, as long as a row of the deepest lattice
+// (kMaxDepth): where the emitters that forward-difference four rows at a time (WholePatchEmitter,
+// and FaceEmitter through RowSlots) keep the rows ahead while the first goes out. A worker emits
+// one face at a time, so one set serves both. It is allocated with the worker, 768 KiB whatever
+// the depth, so the heap is the same at every depth; its pages are left untouched until rows
+// are written, so a run is resident only for the rows it writes (49 KiB at depth 8, 768 KiB at
+// depth 12).
 #include <cstddef>
 #include <memory>
 #include <new>
 
+#include "tess/face_plan.h"
 #include "tess/row_kernel.h"
 
 namespace fdtess {
 
 class FourRowBuffers {
  public:
-  static constexpr int kMaxSamples = 1025;  // rows of lattices up to depth 10
+  static constexpr int kMaxSamples = (1 << kMaxDepth) + 1;
   static constexpr std::size_t kStride = kMaxSamples + kRowKernelSlack;
 
   // Storage only, no values: operator new creates the Vec3r objects without writing them.
