@@ -4,9 +4,7 @@
 // table holds a face's whole plan, which has 3 sub-patches per level, so the tables do grow
 // with the depth, up to their fixed capacity (tests/test_face_plan_cache.cpp checks that
 // bound). The row-by-row emitter's heap is counted on its own too, on a face whose rows cross
-// hundreds of sub-patches. The four-row buffer (tess/four_row_buffers.h) is mapped, not
-// allocated, outside sanitizer builds, so it is not counted here: it is one fixed size,
-// made with each worker at every depth.
+// hundreds of sub-patches.
 //
 // This file is a test binary of its own (fdtess_memory_tests) because it replaces the global
 // operator new and delete, every variant (the aligned ones included) that a sanitizer runtime
