@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cstddef>
 #include <stdexcept>
-#include <vector>
 
 #include "tess/face_plan.h"
 #include "tess/four_row_buffers.h"
