@@ -106,12 +106,18 @@ TEST(FaceEmitter, FourRowsAtATimeGiveTheBitsOfOneRowAtATime) {
   }
 }
 
-TEST(RowSlots, TakesRowsOfUpTo1025Samples) {
-  FacePlan plan;
-  plan.size = 1024;
-  EXPECT_TRUE(RowSlots<RowRecorder>::takes(plan));
-  plan.size *= 2;
-  EXPECT_FALSE(RowSlots<RowRecorder>::takes(plan));
+TEST(FourRowBuffers, HoldRowsOfTheDeepestLattice) {
+  EXPECT_EQ(FourRowBuffers::kMaxSamples, (1 << kMaxDepth) + 1);
+  FourRowBuffers buffers;
+  // Every row and its slack element can be written and read back.
+  for (int r = 0; r < 4; ++r) {
+    buffers.positions(r)[FourRowBuffers::kStride - 1] = {1.0 * r, 2, 3};
+    buffers.normals(r)[FourRowBuffers::kStride - 1] = {0, 0, 1.0 * r};
+  }
+  for (int r = 0; r < 4; ++r) {
+    EXPECT_EQ(buffers.positions(r)[FourRowBuffers::kStride - 1].x, 1.0 * r);
+    EXPECT_EQ(buffers.normals(r)[FourRowBuffers::kStride - 1].z, 1.0 * r);
+  }
 }
 
 }  // namespace

@@ -1,16 +1,15 @@
 #pragma once
-// FaceEmitter's output for a face whose rows fit a fixed buffer: four row buffers, row j in
-// slot j % 4, each row handed on whole at its end_row, as out.row(j, positions, normals,
-// unit_normals) of the row emitters (RowsToSink). Four slots let FaceEmitter forward-difference
-// a long sub-patch four rows at a time (fd_four_rows) into the rows ahead while the first goes
-// out; its other runs, points and evaluated rows go into their own row's slot.
+// FaceEmitter's output: four row buffers, row j in slot j % 4, each row handed on whole at its
+// end_row, as out.row(j, positions, normals, unit_normals) of the row emitters (RowsToSink).
+// Four slots let FaceEmitter forward-difference a long sub-patch four rows at a time
+// (fd_four_rows) into the rows ahead while the first goes out; its other runs, points and
+// evaluated rows go into their own row's slot.
 //
 // Writes come out of row order, so none may spill over its end: fd_row and fd_four_rows store
 // one element past a run (kRowKernelSlack), and that element, which may already hold a
 // neighbour's sample, is put back after each run.
 //
-// The buffers are WholePatchEmitter's (four_row_buffers.h), for rows of up to kMaxSamples
-// (lattices up to depth 10): longer rows go through SpanBuffer one run at a time.
+// The buffers are WholePatchEmitter's (four_row_buffers.h), for rows of every depth.
 #include "tess/face_plan.h"
 #include "tess/four_row_buffers.h"
 #include "tess/row_kernel.h"
@@ -20,8 +19,6 @@ namespace fdtess {
 template <class Rows>
 class RowSlots {
  public:
-  static bool takes(const FacePlan& plan) { return plan.size + 1 <= FourRowBuffers::kMaxSamples; }
-
   RowSlots(FourRowBuffers& buffers, bool normals, Rows& rows) : buffers_(buffers), normals_(normals), rows_(rows) {}
 
   void point(int i, int j, const LimitSample& s) {
@@ -57,7 +54,8 @@ class RowSlots {
     fd_four_rows(rows, count, p, normals_ ? n : nullptr);
     for (int r = 0; r < 4; ++r) kept[r].restore(p[r], n[r], count);
   }
-  // The row's normals make no promise of unit length, as SpanBuffer's spans make none.
+  // The row's normals make no promise of unit length: its mask points' and evaluated samples'
+  // normals are not checked.
   void end_row(int j) { rows_.row(j, position_row(j), normals_ ? normal_row(j) : nullptr, false); }
 
  private:

@@ -26,95 +26,11 @@ namespace {
 // tessellator's memory does not grow with the row length 2^depth + 1.
 constexpr int kSpanCapacity = 256;
 
-// A span's samples until they go to the sink: kept by the worker, so that starting a face
-// does not clear 12 KiB.
+// The rows of a small face or of a lattice of points, gathered for the sink: kept by the
+// worker, so that starting a face does not clear 12 KiB.
 struct SpanArrays {
   Vec3r positions[kSpanCapacity + kRowKernelSlack];
   Vec3r normals[kSpanCapacity + kRowKernelSlack];
-  Vec2r uvs[kSpanCapacity];
-  RowDifferences rest;  // where a run that fills the span goes on from
-};
-
-// Collects the emitter's samples into fixed-size spans for the sink. `kTextured`: the run has
-// texture coordinates (and so seams to take positions across); a template parameter, so that
-// the plain run's per-sample path stays as small as it was and inlines.
-template <bool kTextured>
-class SpanBuffer {
- public:
-  SpanBuffer(SampleSink& sink, bool normals, UvRows* uvs, SeamPositions* borrowed, SpanArrays& arrays)
-      : sink_(sink), normals_(normals), uvs_(uvs), borrowed_(borrowed), positions_(arrays.positions),
-        normals_buf_(arrays.normals), uvs_buf_(arrays.uvs), rest_(&arrays.rest) {}
-
-  void begin(std::uint32_t face) { face_ = face; }
-  void sample(int i, int j, const Vec3r& p, const Vec3r& du, const Vec3r& dv) {
-    push(i, j, p, normals_ ? normalized(cross(du, dv)) : Vec3r{});
-  }
-  void point(int i, int j, const LimitSample& s) { push(i, j, s.position, s.normal); }
-  // Samples i .. i+count-1 of row j, evaluated (normals null: none).
-  void points(int i, int j, const Vec3r* positions, const Vec3r* normals, int count) {
-    for (int k = 0; k < count; ++k) push(i + k, j, positions[k], normals ? normals[k] : Vec3r{});
-  }
-  // Samples i .. i+count-1 of row j, forward-differenced straight into the span's arrays
-  // from d's sample `skip` on.
-  void run(int i, int j, const RowDifferences& start, int skip, int count) {
-    const RowDifferences* d = &start;
-    while (count > 0) {
-      if (count_ == kSpanCapacity) flush();
-      if (count_ == 0) {
-        first_ = i;
-        row_ = j;
-      }
-      const int m = std::min(count, kSpanCapacity - count_);
-      fd_row(*d, skip, m, positions_ + count_, normals_ ? normals_buf_ + count_ : nullptr,
-             m < count ? rest_ : nullptr);
-      d = rest_;
-      skip = 0;
-      if constexpr (kTextured) {
-        const Vec2r* uv = uvs_->row(j) + i;
-        for (int k = 0; k < m; ++k) {
-          borrowed_->apply(i + k, j, positions_[count_ + k]);
-          uvs_buf_[count_ + k] = uv[k];
-        }
-      }
-      count_ += m;
-      i += m;
-      count -= m;
-    }
-  }
-  void end_row(int) { flush(); }
-
- private:
-  void push(int i, int j, Vec3r p, const Vec3r& n) {
-    if (count_ == kSpanCapacity) flush();
-    if (count_ == 0) {
-      first_ = i;
-      row_ = j;
-    }
-    if constexpr (kTextured) {
-      borrowed_->apply(i, j, p);
-      uvs_buf_[count_] = uvs_->at(i, j);
-    }
-    positions_[count_] = p;
-    normals_buf_[count_] = n;
-    ++count_;
-  }
-  void flush() {
-    if (count_ == 0) return;
-    sink_.samples({face_, row_, first_, count_, positions_, normals_ ? normals_buf_ : nullptr,
-                   kTextured ? uvs_buf_ : nullptr});
-    count_ = 0;
-  }
-
-  SampleSink& sink_;
-  bool normals_;
-  UvRows* uvs_;
-  SeamPositions* borrowed_;
-  std::uint32_t face_ = 0;
-  int row_ = 0, first_ = 0, count_ = 0;
-  Vec3r* positions_;
-  Vec3r* normals_buf_;
-  Vec2r* uvs_buf_;
-  RowDifferences* rest_;
 };
 
 // Row j of `face`, `length` samples, to the sink in spans of at most kSpanCapacity from the
@@ -129,8 +45,9 @@ __attribute__((always_inline)) inline void send_row(SampleSink& sink, std::uint3
   }
 }
 
-// A face's rows, as the row emitters hand them over, to the sink in the spans SpanBuffer would
-// make of them.
+// A face's rows, as the row emitters hand them over, to the sink in spans of kSpanCapacity
+// from the start of each row: the spans are the same whichever emitter gives the row, so the
+// output is too.
 struct RowsToSink {
   SampleSink& sink;
   std::uint32_t face;
@@ -141,9 +58,9 @@ struct RowsToSink {
   }
 };
 
-// The same with texture coordinates and the positions borrowed across UV seams, exactly as
-// SpanBuffer<true> has them: the same spans, each border sample given its borrowed position in
-// the same order. The emitters hand over rows of their own buffers, written in place.
+// The same with texture coordinates and the positions borrowed across UV seams: each border
+// sample is given its borrowed position, in the order of the row. The emitters hand over rows
+// of their own buffers, written in place.
 struct TexturedRowsToSink {
   SampleSink& sink;
   std::uint32_t face;
@@ -165,7 +82,7 @@ struct TexturedRowsToSink {
 
 // Rows [row_begin, row_end) of a plan that is_point_lattice() takes, of at most
 // kSpanCapacity points each: the points' values as they are, the normals with no promise
-// (SpanBuffer's point() makes none either, so the bytes are the same as through FaceEmitter).
+// (FaceEmitter's rows make none either, so the bytes are the same as through it).
 template <class Rows>
 void emit_point_rows(const FacePlan& plan, int row_begin, int row_end, bool normals, SpanArrays& spans,
                      Rows& rows) {
@@ -385,14 +302,10 @@ void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin
   } else if (!st.uvs && LatticeEmitter::takes(st.plan)) {
     RowsToSink rows{sink, id, st.plan.size + 1};
     st.lattice.emit(st.plan, row_begin, row_end, rows);
-  } else if (!st.uvs && RowSlots<RowsToSink>::takes(st.plan)) {
+  } else if (!st.uvs) {
     RowsToSink rows{sink, id, st.plan.size + 1};
     RowSlots<RowsToSink> slots(st.four_rows, st.normals, rows);
     st.emitter.emit(st.plan, slots, row_begin, row_end);
-  } else if (!st.uvs) {
-    SpanBuffer<false> buffer(sink, st.normals, nullptr, nullptr, st.spans);
-    buffer.begin(id);
-    st.emitter.emit(st.plan, buffer, row_begin, row_end);
   } else if (WholePatchEmitter::takes(st.plan)) {
     TexturedRowsToSink rows{sink, id, st.plan.size + 1, *st.uvs, *st.borrowed};
     st.whole_patch.emit(st.plan.patches[0], row_begin, row_end, rows);
@@ -402,14 +315,10 @@ void TessellationWorker::run_rows(SampleSink& sink, std::size_t f, int row_begin
   } else if (LatticeEmitter::takes(st.plan)) {
     TexturedRowsToSink rows{sink, id, st.plan.size + 1, *st.uvs, *st.borrowed};
     st.lattice.emit(st.plan, row_begin, row_end, rows);
-  } else if (RowSlots<TexturedRowsToSink>::takes(st.plan)) {
+  } else {
     TexturedRowsToSink rows{sink, id, st.plan.size + 1, *st.uvs, *st.borrowed};
     RowSlots<TexturedRowsToSink> slots(st.four_rows, st.normals, rows);
     st.emitter.emit(st.plan, slots, row_begin, row_end);
-  } else {
-    SpanBuffer<true> buffer(sink, st.normals, st.uvs.get(), st.borrowed.get(), st.spans);
-    buffer.begin(id);
-    st.emitter.emit(st.plan, buffer, row_begin, row_end);
   }
   if (row_end == st.plan.size + 1) sink.end_face(id);
 }

@@ -5,8 +5,8 @@
 // samples are FaceEmitter's to the bit, for any band of rows.
 //
 // Three of the four rows wait in a buffer while the first goes out, so the buffer is a fixed
-// one (four_row_buffers.h), for rows of up to kMaxSamples (lattices up to depth 10): the
-// tessellator's memory stays the same whatever the depth. Longer rows are left to FaceEmitter.
+// one (four_row_buffers.h), for rows of every depth up to kMaxDepth: the tessellator's memory
+// stays the same whatever the depth.
 #include <algorithm>
 #include <cstddef>
 #include <stdexcept>

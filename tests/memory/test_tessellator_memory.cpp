@@ -4,7 +4,9 @@
 // table holds a face's whole plan, which has 3 sub-patches per level, so the tables do grow
 // with the depth, up to their fixed capacity (tests/test_face_plan_cache.cpp checks that
 // bound). The row-by-row emitter's heap is counted on its own too, on a face whose rows cross
-// hundreds of sub-patches.
+// hundreds of sub-patches. The four-row buffers (tess/four_row_buffers.h) are mapped, not
+// allocated, outside sanitizer builds, so they are not counted here: one fixed size per
+// worker, kept in a pool from worker to worker, at every depth.
 //
 // This file is a test binary of its own (fdtess_memory_tests) because it replaces the global
 // operator new and delete, every variant (the aligned ones included) that a sanitizer runtime
