@@ -96,7 +96,8 @@ struct LatticeRecorder {
   }
 };
 
-// LatticeEmitter's rows, and the order they came in.
+// The rows a row emitter (LatticeEmitter, WholePatchEmitter, RowSlots) hands on, and the order
+// they came in.
 struct RowRecorder {
   int length;
   std::vector<Vec3r> positions, normals;

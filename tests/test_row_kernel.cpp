@@ -10,19 +10,13 @@
 #include <string>
 #include <vector>
 
+#include "face_plan_builders.h"
 #include "tess/face_emitter.h"
 #include "tess/row_kernel.h"
 #include "tess/whole_patch_emitter.h"
 
 namespace fdtess::testing {
 namespace {
-
-bool same_bits(const Vec3r& a, const Vec3r& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-Vec3r random_vec(std::mt19937& rng, double scale) {
-  std::uniform_real_distribution<double> u(-scale, scale);
-  return {u(rng), u(rng), u(rng)};
-}
 
 RowDifferences random_start(std::mt19937& rng) {
   // Magnitudes as a deep patch far from the origin has them: large f, tiny high differences.
@@ -336,23 +330,9 @@ TEST(RowKernel, AFaceEmittedInRunsMatchesTheSameFaceSampleBySample) {
   EXPECT_GT(runs.positions.back().x * runs.positions.back().x, 0.0) << "the last sample was written";
 }
 
-// The rows of a whole-face patch, however the face is cut into bands of rows: bit for bit the
-// rows FaceEmitter gives (through fd_row), each once, in order.
-struct RowRecorder {
-  int length;
-  std::vector<Vec3r> positions, normals;
-  std::vector<int> rows;
-  explicit RowRecorder(int n) : length(n + 1), positions(length * length), normals(positions.size()) {}
-  void row(int j, const Vec3r* p, const Vec3r* n, bool unit_normals) {
-    rows.push_back(j);
-    if (unit_normals) {
-      for (int k = 0; k < length; ++k) EXPECT_GT(dot(n[k], n[k]), 0.5) << "row " << j << " promised unit normals";
-    }
-    std::copy(p, p + length, positions.begin() + j * length);
-    if (n) std::copy(n, n + length, normals.begin() + j * length);
-  }
-};
-
+// The rows of a whole-face patch, however the face is cut into bands of rows, recorded by
+// RowRecorder (face_plan_builders.h): bit for bit the rows FaceEmitter gives (through fd_row),
+// each once, in order.
 TEST(WholePatchEmitter, GivesFaceEmittersRowsForEveryBand) {
   std::mt19937 rng(8);
   for (const int size : {1, 2, 4, 8, 32}) {
