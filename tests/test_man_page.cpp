@@ -2,7 +2,7 @@
 // manual, so the two cannot drift apart; and mandoc's lint finds nothing in it.
 #include <gtest/gtest.h>
 
-#include <regex>
+#include <cctype>
 #include <set>
 #include <string>
 
@@ -52,11 +52,17 @@ std::set<std::string> subcommands_in_help(const std::string& help) {
   return names;
 }
 
-// `.Fl -depth` for --depth, `.Fl d` for -d, as a whole name.
+// `.Fl -depth` for --depth, `.Fl d` for -d, as a whole name: what follows it is not a letter,
+// a digit or a dash.
 bool documents_option(const std::string& page, const std::string& option) {
-  const std::string flag = option.substr(1);  // mdoc's Fl adds the first dash
-  const std::regex pattern("Fl " + std::regex_replace(flag, std::regex("-"), "\\-") + "([^A-Za-z0-9-]|$)");
-  return std::regex_search(page, pattern);
+  const std::string wanted = "Fl " + option.substr(1);  // mdoc's Fl adds the first dash
+  for (std::size_t at = page.find(wanted); at != std::string::npos; at = page.find(wanted, at + 1)) {
+    const std::size_t next = at + wanted.size();
+    if (next == page.size()) return true;
+    const unsigned char c = static_cast<unsigned char>(page[next]);
+    if (!std::isalnum(c) && c != '-') return true;
+  }
+  return false;
 }
 
 TEST_F(ManPage, EveryOptionThatHelpPrintsIsInTheManPage) {
@@ -71,7 +77,7 @@ TEST_F(ManPage, EveryOptionThatHelpPrintsIsInTheManPage) {
     ++checked;
   }
   for (const std::string& sub : subcommands) {
-    EXPECT_TRUE(std::regex_search(man, std::regex("\\.Ss " + sub + "\n"))) << "no section for " << sub;
+    EXPECT_NE(man.find(".Ss " + sub + "\n"), std::string::npos) << "no section for " << sub;
     const CliRun help = fdtess(sub + " --help");
     ASSERT_EQ(help.exit_code, 0) << sub;
     for (const std::string& option : options_in_help(help.out)) {
