@@ -79,19 +79,8 @@ int convert_document(const TessellateOptions& o, OutputFormat format, const Gltf
   ProgressBar bar("faces", progress_enabled(o.progress));
   if (bar.enabled())
     options.write.progress = [&bar](std::uint64_t done, std::uint64_t total) { bar.update(done, total); };
-  ignore_sigpipe();
-  catch_interrupts();
   AssetResult result;
-  try {
-    result = convert_asset(document, options);
-  } catch (const OutputClosed&) {
-    return static_cast<int>(ExitCode::kOutputError);  // the reader is gone: nothing to tell
-  } catch (const Interrupted&) {
-    bar.finish();
-    std::cerr << "fdtess: interrupted\n";
-    return static_cast<int>(ExitCode::kInterrupted);
-  }
-  bar.finish();
+  if (const auto stopped = run_output_stage(bar, [&] { result = convert_asset(document, options); })) return *stopped;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (o.verbose)
     std::cerr << "fdtess: wrote " << OutputFile::name_of(o.output) << " (" << output_format_name(format)

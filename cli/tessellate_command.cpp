@@ -155,20 +155,10 @@ int run_tessellate(const TessellateOptions& options) {
   write.cancelled = [] { return interrupted(); };
   if (bar.enabled())
     write.progress = [&bar](std::uint64_t done, std::uint64_t total) { bar.update(done, total); };
-  ignore_sigpipe();
-  catch_interrupts();
   const auto write_start = std::chrono::steady_clock::now();
   WriteResult written;
-  try {
-    written = write_tessellation(tessellator, write);
-  } catch (const OutputClosed&) {
-    return static_cast<int>(ExitCode::kOutputError);  // the reader is gone: nothing to tell
-  } catch (const Interrupted&) {
-    bar.finish();
-    std::cerr << "fdtess: interrupted\n";
-    return static_cast<int>(ExitCode::kInterrupted);
-  }
-  bar.finish();
+  if (const auto stopped = run_output_stage(bar, [&] { written = write_tessellation(tessellator, write); }))
+    return *stopped;
   say(options, "wrote " + (options.output == "-" ? std::string("<stdout>") : options.output) +
                    " (" + output_format_name(format) + "): " + std::to_string(written.vertices) +
                    " vertices, " + std::to_string(written.triangles) + " triangles, " +

@@ -27,11 +27,6 @@
 namespace fdtess {
 namespace {
 
-using glb::kChunkBin, glb::kChunkHeaderBytes, glb::kChunkJson, glb::kMaxUint16Vertices,
-    glb::kMaxUint32Vertices;
-constexpr std::uint32_t kGlbMagic = glb::kMagic, kGlbVersion = glb::kVersion;
-constexpr std::uint64_t kGlbHeaderBytes = glb::kHeaderBytes;
-
 
 std::uint64_t pad4(std::uint64_t n) { return (n + 3) & ~std::uint64_t{3}; }
 std::string message_name(const std::string& name) { return name == "-" ? "" : name; }
@@ -62,11 +57,11 @@ std::vector<Primitive> build_primitives(const GltfDocument& doc, const AssetPlan
     p.part.vertices = numbering->vertex_count();
     p.part.indices = 3 * numbering->triangle_count();
     p.part.uvs = p.tessellator->has_uvs();
-    if (p.part.vertices > kMaxUint32Vertices)
+    if (p.part.vertices > glb::kMaxUint32Vertices)
       throw UsageError(message_name(doc.name) + ":mesh " + std::to_string(pp.mesh) + " primitive " +
                        std::to_string(pp.primitive) + ": " + std::to_string(p.part.vertices) +
                        " vertices are more than glTF's 32-bit indices can name: use a lower depth");
-    p.part.index_bytes = p.part.vertices <= kMaxUint16Vertices ? 2 : 4;
+    p.part.index_bytes = p.part.vertices <= glb::kMaxUint16Vertices ? 2 : 4;
     const Tessellator::PatchCounts patches = p.tessellator->patch_counts();
     result.regular += patches.regular;
     result.irregular += patches.irregular;
@@ -282,7 +277,7 @@ WriteResult write_glb(const Job& job) {
   std::string json = document_text(job.document, nullptr, bounds_at);
   const std::uint64_t json_chunk = pad4(json.size()), bin = job.document.buffer_bytes;
   const std::uint64_t total =
-      kGlbHeaderBytes + kChunkHeaderBytes + json_chunk + (bin ? kChunkHeaderBytes + bin : 0);
+      glb::kHeaderBytes + glb::kChunkHeaderBytes + json_chunk + (bin ? glb::kChunkHeaderBytes + bin : 0);
   check_size(total, job.options);
   OutputFile out(job.options.write.path);
   WriteResult result;
@@ -296,15 +291,15 @@ WriteResult write_glb(const Job& job) {
     json = document_text(job.document, &first, bounds_at);
   }
   json.resize(json_chunk, ' ');
-  write_words(out, {kGlbMagic, kGlbVersion, static_cast<std::uint32_t>(total),
-                    static_cast<std::uint32_t>(json_chunk), kChunkJson});
+  write_words(out, {glb::kMagic, glb::kVersion, static_cast<std::uint32_t>(total),
+                    static_cast<std::uint32_t>(json_chunk), glb::kChunkJson});
   out.write(json);
-  if (bin) write_words(out, {static_cast<std::uint32_t>(bin), kChunkBin});
+  if (bin) write_words(out, {static_cast<std::uint32_t>(bin), glb::kChunkBin});
   const std::vector<Bounds> bounds = write_buffer(out, job.doc, job.document, job.primitives, cancelled);
   meter.finish();
   if (out.size() != total) throw std::logic_error("GLB size differs from its layout");
   if (!result.bounds_pass)
-    patch_bounds(out, kGlbHeaderBytes + kChunkHeaderBytes, bounds_at, bounds);
+    patch_bounds(out, glb::kHeaderBytes + glb::kChunkHeaderBytes, bounds_at, bounds);
   else if (!same_bounds(bounds, first))
     throw std::logic_error("the two evaluation passes disagree on the bounds");
   copy_images(job.images, message_name(job.doc.name));

@@ -6,53 +6,12 @@
 #include <system_error>
 
 #include "util/error.h"
+#include "util/percent_coding.h"
 
 namespace fdtess {
 namespace {
 
 namespace fs = std::filesystem;
-
-int hex_value(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  return -1;
-}
-
-// RFC 3986 percent-decoding; nothing when an escape is malformed.
-std::optional<std::string> percent_decode(const std::string& uri) {
-  std::string s;
-  for (std::size_t k = 0; k < uri.size(); ++k) {
-    if (uri[k] != '%') {
-      s += uri[k];
-      continue;
-    }
-    if (k + 2 >= uri.size()) return std::nullopt;
-    const int hi = hex_value(uri[k + 1]), lo = hex_value(uri[k + 2]);
-    if (hi < 0 || lo < 0) return std::nullopt;
-    s += static_cast<char>(hi * 16 + lo);
-    k += 2;
-  }
-  return s;
-}
-
-// A relative path as a URI: unreserved characters and '/' as they are, the rest escaped.
-std::string percent_encode_path(const std::string& path) {
-  static constexpr char kHex[] = "0123456789ABCDEF";
-  std::string s;
-  for (unsigned char c : path) {
-    const bool plain = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
-                       c == '-' || c == '.' || c == '_' || c == '~' || c == '/';
-    if (plain) {
-      s += static_cast<char>(c);
-    } else {
-      s += '%';
-      s += kHex[c >> 4];
-      s += kHex[c & 15];
-    }
-  }
-  return s;
-}
 
 bool leaves_its_folder(const fs::path& relative) {
   for (const fs::path& part : relative)

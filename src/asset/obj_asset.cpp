@@ -1,12 +1,12 @@
 #include "asset/obj_asset.h"
 
-#include <cctype>
 #include <filesystem>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "io/soup_split.h"
+#include "util/percent_coding.h"
 
 namespace fdtess {
 namespace {
@@ -27,22 +27,6 @@ Json material_json(const SoupMaterial& m, int texture) {
   Json j = {{"name", m.name}, {"pbrMetallicRoughness", pbr}};
   if (alpha < 1.0) j["alphaMode"] = "BLEND";
   return j;
-}
-
-// A path as a relative URI reference: '/' separators, reserved characters escaped.
-std::string uri_of(const std::string& path) {
-  static const char kHex[] = "0123456789ABCDEF";
-  std::string out;
-  for (unsigned char c : std::filesystem::path(path).generic_string()) {
-    if (std::isalnum(c) || c == '/' || c == '-' || c == '_' || c == '.' || c == '~') {
-      out += static_cast<char>(c);
-    } else {
-      out += '%';
-      out += kHex[c >> 4];
-      out += kHex[c & 15];
-    }
-  }
-  return out;
 }
 
 // The image's path relative to the OBJ's folder when it lies below it (so that --copy-images
@@ -72,7 +56,8 @@ GltfDocument obj_asset_document(const PolygonSoup& soup) {
     if (m.diffuse_map) {
       texture = static_cast<int>(textures.size());
       textures.push_back({{"source", static_cast<int>(images.size())}});
-      images.push_back({{"uri", uri_of(image_path(*m.diffuse_map, folder.empty() ? "." : folder))}});
+      const std::filesystem::path image = image_path(*m.diffuse_map, folder.empty() ? "." : folder);
+      images.push_back({{"uri", percent_encode_path(image.generic_string())}});
     }
     materials.push_back(material_json(m, texture));
   }

@@ -7,33 +7,12 @@
 #include <optional>
 
 #include "util/error.h"
+#include "util/percent_coding.h"
 
 namespace fdtess {
 namespace {
 
 namespace fs = std::filesystem;
-
-int hex_value(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  return -1;
-}
-
-// RFC 3986 percent-decoding, as the glTF loader applies it before opening the file.
-std::string percent_decoded(std::string_view uri) {
-  std::string out;
-  for (std::size_t i = 0; i < uri.size(); ++i) {
-    if (uri[i] == '%' && i + 2 < uri.size() && hex_value(uri[i + 1]) >= 0 &&
-        hex_value(uri[i + 2]) >= 0) {
-      out += static_cast<char>(hex_value(uri[i + 1]) * 16 + hex_value(uri[i + 2]));
-      i += 2;
-    } else {
-      out += uri[i];
-    }
-  }
-  return out;
-}
 
 // "scheme:" as RFC 3986 defines it: a letter, then letters, digits, '+', '-' or '.'.
 bool has_scheme(std::string_view uri) {
@@ -50,7 +29,7 @@ bool has_scheme(std::string_view uri) {
 std::optional<std::string> refusal(const std::string& uri, const fs::path& base) {
   if (uri.starts_with("data:")) return std::nullopt;
   if (has_scheme(uri)) return "is not a relative file path";
-  const std::string path = percent_decoded(uri);
+  const std::string path = percent_decode_leniently(uri);
   if (path.find('\0') != path.npos) return "holds a NUL byte";
   if (fs::path(path).is_absolute() || path.starts_with("\\")) return "is an absolute path";
   std::error_code ec;
@@ -98,7 +77,7 @@ std::optional<std::string> with_absolute_paths_relative(std::string_view json,
     if (list == doc.end() || !list->is_array()) continue;
     for (nlohmann::json& entry : *list) {
       if (!entry.is_object() || !entry.contains("uri") || !entry["uri"].is_string()) continue;
-      const fs::path path = percent_decoded(entry["uri"].get<std::string>());
+      const fs::path path = percent_decode_leniently(entry["uri"].get<std::string>());
       if (!path.is_absolute()) continue;
       entry["uri"] = path.lexically_relative(base).generic_string();
       edited = true;

@@ -23,11 +23,6 @@
 namespace fdtess {
 namespace {
 
-using glb::kChunkBin, glb::kChunkHeaderBytes, glb::kChunkJson, glb::kMaxUint16Vertices,
-    glb::kMaxUint32Vertices;
-constexpr std::uint32_t kGlbMagic = glb::kMagic, kGlbVersion = glb::kVersion;
-constexpr std::uint64_t kGlbHeaderBytes = glb::kHeaderBytes;
-
 constexpr int kFloat = 5126, kUnsignedShort = 5123, kUnsignedInt = 5125, kTriangles = 4;
 // Wide enough for any std::uint64_t: numbers that are rewritten later take this many
 // characters, blank-padded (JSON allows the blanks), so the JSON's length never changes.
@@ -89,7 +84,7 @@ std::string json_head(const std::vector<ChunkRecord>& chunks, bool uvs) {
   for (std::size_t p = 0; p < chunks.size(); ++p) {
     const ChunkRecord& c = chunks[p];
     const std::string count = fixed_integer(c.vertices);
-    const int index_type = c.vertices <= kMaxUint16Vertices ? kUnsignedShort : kUnsignedInt;
+    const int index_type = c.vertices <= glb::kMaxUint16Vertices ? kUnsignedShort : kUnsignedInt;
     append(j, p ? "," : "", "{\"componentType\":", to_string(kFloat), ",\"count\":", count,
            ",\"type\":\"VEC3\",\"max\":", fixed_vec3(c.bounds.max), ",\"min\":",
            fixed_vec3(c.bounds.min), "},{\"componentType\":", to_string(kFloat),
@@ -119,9 +114,9 @@ void check_options(const DracoOptions& o, int lattice_size) {
     throw UsageError("the Draco compression level must be 0 to " + std::to_string(kMaxDracoLevel));
   // Two lattice rows: the smallest band of a face (kMinChunkVertices at any depth).
   const std::uint64_t least = 2 * (static_cast<std::uint64_t>(lattice_size) + 1);
-  if (o.chunk_vertices < least || o.chunk_vertices > kMaxUint32Vertices)
+  if (o.chunk_vertices < least || o.chunk_vertices > glb::kMaxUint32Vertices)
     throw UsageError("the Draco chunk size must be " + std::to_string(least) + " to " +
-                     std::to_string(kMaxUint32Vertices) + " vertices at this depth");
+                     std::to_string(glb::kMaxUint32Vertices) + " vertices at this depth");
 }
 
 class BoundsWriter : public VertexWriter {
@@ -228,7 +223,7 @@ void put_padded(Stream& stream, std::uint64_t start, const std::vector<char>& by
   r.offset = stream.size() - start;
   stream.write(bytes.data(), bytes.size());
   stream.write(kZeros, pad4(bytes.size()) - bytes.size());
-  if (stream.size() - start + kGlbHeaderBytes > kMaxGlbBytes)
+  if (stream.size() - start + glb::kHeaderBytes > kMaxGlbBytes)
     throw UsageError("the Draco GLB would pass the format's 4 GiB limit: write .gltf (any size) "
                      "or use a lower depth");
 }
@@ -336,14 +331,14 @@ WriteResult write_draco_glb(const Tessellator& tessellator, const WriteOptions& 
   Job job = start_job(tessellator, options);
   OutputFile out(options.path);
   const std::string placeholder = glb_json(job, 0);
-  const std::uint64_t json_at = kGlbHeaderBytes + kChunkHeaderBytes;
-  const std::uint64_t bin_at = json_at + placeholder.size() + kChunkHeaderBytes;
+  const std::uint64_t json_at = glb::kHeaderBytes + glb::kChunkHeaderBytes;
+  const std::uint64_t bin_at = json_at + placeholder.size() + glb::kChunkHeaderBytes;
   std::uint64_t bin_bytes = 0;
   if (out.seekable()) {
     // Written in place as the chunks come; the JSON and the lengths are rewritten at the end.
-    write_words(out, {kGlbMagic, kGlbVersion, 0, static_cast<std::uint32_t>(placeholder.size()), kChunkJson});
+    write_words(out, {glb::kMagic, glb::kVersion, 0, static_cast<std::uint32_t>(placeholder.size()), glb::kChunkJson});
     out.write(placeholder);
-    write_words(out, {0, kChunkBin});
+    write_words(out, {0, glb::kChunkBin});
     encode_chunks(tessellator, options, job, [&](const std::vector<char>& bytes, ChunkRecord& r) {
       put_padded(out, bin_at, bytes, r);
     });
@@ -355,7 +350,7 @@ WriteResult write_draco_glb(const Tessellator& tessellator, const WriteOptions& 
     out.patch(8, word, 4);
     out.patch(json_at, json.data(), json.size());
     store_le32(word, static_cast<std::uint32_t>(bin_bytes));
-    out.patch(bin_at - kChunkHeaderBytes, word, 4);
+    out.patch(bin_at - glb::kChunkHeaderBytes, word, 4);
   } else {
     SpillFile spill;
     encode_chunks(tessellator, options, job, [&](const std::vector<char>& bytes, ChunkRecord& r) {
@@ -363,10 +358,10 @@ WriteResult write_draco_glb(const Tessellator& tessellator, const WriteOptions& 
     });
     bin_bytes = spill.size();
     const std::string json = glb_json(job, bin_bytes);
-    write_words(out, {kGlbMagic, kGlbVersion, static_cast<std::uint32_t>(bin_at + bin_bytes),
-                      static_cast<std::uint32_t>(json.size()), kChunkJson});
+    write_words(out, {glb::kMagic, glb::kVersion, static_cast<std::uint32_t>(bin_at + bin_bytes),
+                      static_cast<std::uint32_t>(json.size()), glb::kChunkJson});
     out.write(json);
-    write_words(out, {static_cast<std::uint32_t>(bin_bytes), kChunkBin});
+    write_words(out, {static_cast<std::uint32_t>(bin_bytes), glb::kChunkBin});
     spill.read(0, bin_bytes, [&](const char* data, std::size_t n) { out.write(data, n); });
   }
   if (out.size() != bin_at + bin_bytes) throw std::logic_error("Draco GLB size differs from its layout");

@@ -17,14 +17,10 @@
 #include "out/position_bounds.h"
 #include "out/vertex_stream.h"
 #include "util/error.h"
+#include "util/percent_coding.h"
 
 namespace fdtess {
 namespace {
-
-using glb::kChunkBin, glb::kChunkHeaderBytes, glb::kChunkJson, glb::kMaxUint16Vertices,
-    glb::kMaxUint32Vertices;
-constexpr std::uint32_t kGlbMagic = glb::kMagic, kGlbVersion = glb::kVersion;
-constexpr std::uint64_t kGlbHeaderBytes = glb::kHeaderBytes;
 
 constexpr int kFloat = 5126, kUnsignedShort = 5123, kUnsignedInt = 5125;
 constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
@@ -55,11 +51,11 @@ Part make_part(const LatticeNumbering& numbering, std::size_t buffer, bool uvs) 
   p.vertices = numbering.vertex_count();
   p.indices = 3 * numbering.triangle_count();
   p.buffer = buffer;
-  if (p.vertices > kMaxUint32Vertices)
+  if (p.vertices > glb::kMaxUint32Vertices)
     throw UsageError("the output has " + std::to_string(p.vertices) +
                      " vertices, more than glTF's 32-bit indices can name: use a lower depth, or "
                      ".obj");
-  p.index_bytes = p.vertices <= kMaxUint16Vertices ? 2 : 4;
+  p.index_bytes = p.vertices <= glb::kMaxUint16Vertices ? 2 : 4;
   return p;
 }
 
@@ -160,7 +156,7 @@ GlbLayout glb_layout(const LatticeNumbering& numbering, bool uvs) {
   l.json = json_head({l.part}, nullptr, l.bounds_at);
   l.json += glb_buffers(l.bin_chunk);
   l.json_chunk = pad4(l.json.size());
-  l.total = kGlbHeaderBytes + 2 * kChunkHeaderBytes + l.json_chunk + l.bin_chunk;
+  l.total = glb::kHeaderBytes + 2 * glb::kChunkHeaderBytes + l.json_chunk + l.bin_chunk;
   return l;
 }
 
@@ -208,10 +204,10 @@ WriteResult write_glb(const Tessellator& tessellator, const LatticeNumbering& nu
   }
   l.json.resize(l.json_chunk, ' ');
 
-  write_header_words(out, {kGlbMagic, kGlbVersion, static_cast<std::uint32_t>(l.total),
-                           static_cast<std::uint32_t>(l.json_chunk), kChunkJson});
+  write_header_words(out, {glb::kMagic, glb::kVersion, static_cast<std::uint32_t>(l.total),
+                           static_cast<std::uint32_t>(l.json_chunk), glb::kChunkJson});
   out.write(l.json);
-  write_header_words(out, {static_cast<std::uint32_t>(l.bin_chunk), kChunkBin});
+  write_header_words(out, {static_cast<std::uint32_t>(l.bin_chunk), glb::kChunkBin});
   FileStream stream(out);
   Bounds bounds;
   write_part_data(tessellator, numbering, l.part, stream, meter.options().cancelled, bounds);
@@ -220,7 +216,7 @@ WriteResult write_glb(const Tessellator& tessellator, const LatticeNumbering& nu
   out.write(kZeros, l.bin_chunk - l.part.data_bytes());
 
   if (out.size() != l.total) throw std::logic_error("GLB size differs from its layout");
-  const std::uint64_t json_at = kGlbHeaderBytes + kChunkHeaderBytes;
+  const std::uint64_t json_at = glb::kHeaderBytes + glb::kChunkHeaderBytes;
   if (result.bounds_pass) {
     if (bounds.min != first_pass[0].min || bounds.max != first_pass[0].max)
       throw std::logic_error("the two evaluation passes disagree on the bounds");
@@ -237,28 +233,6 @@ WriteResult write_glb(const Tessellator& tessellator, const LatticeNumbering& nu
   return result;
 }
 
-namespace {
-
-
-std::string percent_encode(const std::string& name) {
-  static constexpr char kHex[] = "0123456789ABCDEF";
-  std::string s;
-  for (unsigned char c : name) {
-    const bool plain = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
-                       c == '-' || c == '.' || c == '_' || c == '~';
-    if (plain) {
-      s += static_cast<char>(c);
-    } else {
-      s += '%';
-      s += kHex[c >> 4];
-      s += kHex[c & 15];
-    }
-  }
-  return s;
-}
-
-}  // namespace
-
 GltfBinName gltf_bin_name(const std::string& gltf_path, std::size_t part) {
   namespace fs = std::filesystem;
   const fs::path path(gltf_path);
@@ -267,7 +241,7 @@ GltfBinName gltf_bin_name(const std::string& gltf_path, std::size_t part) {
   std::string name = ext == ".gltf" ? path.stem().string() : path.filename().string();
   if (part) append(name, "-", std::to_string(part));
   name += ".bin";
-  return {(path.parent_path() / name).string(), percent_encode(name)};
+  return {(path.parent_path() / name).string(), percent_encode_segment(name)};
 }
 
 namespace {
