@@ -80,7 +80,8 @@ int convert_document(const TessellateOptions& o, OutputFormat format, const Gltf
   if (bar.enabled())
     options.write.progress = [&bar](std::uint64_t done, std::uint64_t total) { bar.update(done, total); };
   AssetResult result;
-  if (const auto stopped = run_output_stage(bar, [&] { result = convert_asset(document, options); })) return *stopped;
+  if (const auto stopped = run_output_stage(bar, [&] { result = convert_asset(document, options); }))
+    return *stopped;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (o.verbose)
     std::cerr << "fdtess: wrote " << OutputFile::name_of(o.output) << " (" << output_format_name(format)

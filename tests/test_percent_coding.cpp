@@ -36,5 +36,11 @@ TEST(PercentCoding, EncodesAPathSoThatDecodingGivesItBack) {
   EXPECT_EQ(percent_decode(percent_encode_path(path)), path);
 }
 
+TEST(PercentCoding, EncodesASegmentWithItsSlashesEscaped) {
+  EXPECT_EQ(percent_encode_segment("a/b c.bin"), "a%2Fb%20c.bin");
+  EXPECT_EQ(percent_encode_segment("scene-1.bin"), "scene-1.bin");
+  EXPECT_EQ(percent_decode(percent_encode_segment("x/y%z")), "x/y%z");
+}
+
 }  // namespace
 }  // namespace fdtess

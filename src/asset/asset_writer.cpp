@@ -27,7 +27,6 @@
 namespace fdtess {
 namespace {
 
-
 std::uint64_t pad4(std::uint64_t n) { return (n + 3) & ~std::uint64_t{3}; }
 std::string message_name(const std::string& name) { return name == "-" ? "" : name; }
 

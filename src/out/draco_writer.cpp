@@ -336,7 +336,8 @@ WriteResult write_draco_glb(const Tessellator& tessellator, const WriteOptions& 
   std::uint64_t bin_bytes = 0;
   if (out.seekable()) {
     // Written in place as the chunks come; the JSON and the lengths are rewritten at the end.
-    write_words(out, {glb::kMagic, glb::kVersion, 0, static_cast<std::uint32_t>(placeholder.size()), glb::kChunkJson});
+    write_words(out,
+                {glb::kMagic, glb::kVersion, 0, static_cast<std::uint32_t>(placeholder.size()), glb::kChunkJson});
     out.write(placeholder);
     write_words(out, {0, glb::kChunkBin});
     encode_chunks(tessellator, options, job, [&](const std::vector<char>& bytes, ChunkRecord& r) {
