@@ -10,6 +10,8 @@
 // neighbour's sample, is put back after each run.
 //
 // The buffers are WholePatchEmitter's (four_row_buffers.h), for rows of every depth.
+#include <algorithm>
+
 #include "tess/face_plan.h"
 #include "tess/four_row_buffers.h"
 #include "tess/row_kernel.h"
@@ -27,10 +29,8 @@ class RowSlots {
   }
   // Samples i .. i+count-1 of row j, evaluated.
   void points(int i, int j, const Vec3r* positions, const Vec3r* normals, int count) {
-    for (int k = 0; k < count; ++k) {
-      position_row(j)[i + k] = positions[k];
-      if (normals_) normal_row(j)[i + k] = normals[k];
-    }
+    std::copy(positions, positions + count, position_row(j) + i);
+    if (normals_) std::copy(normals, normals + count, normal_row(j) + i);
   }
   // Samples i .. i+count-1 of row j, forward-differenced from d's sample `skip` on.
   void run(int i, int j, const RowDifferences& d, int skip, int count) {
